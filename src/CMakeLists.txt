@@ -1,0 +1,37 @@
+configure_file(app/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/version.h @ONLY)
+
+add_library(whitted_core STATIC
+  accel/accelerator.cpp
+  accel/list.cpp
+  app/app.cpp
+  app/progress.cpp
+  app/render_command.cpp
+  app/stats_json.cpp
+  core/atomic_file.cpp
+  geometry/quadric.cpp
+  geometry/sphere.cpp
+  geometry/triangle.cpp
+  image/image_io.cpp
+  render/optics.cpp
+  render/plan.cpp
+  render/renderer.cpp
+  render/whitted_integrator.cpp
+  scene/builder.cpp
+  scene/geometry.cpp
+  scene/scene.cpp
+  scene/shapes.cpp
+  scene/io/json_loader.cpp
+  scene/io/json_reader.cpp
+  scene/io/load.cpp
+  scene/io/obj_loader.cpp
+)
+target_include_directories(whitted_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                               ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(whitted_core
+  PUBLIC glm::glm TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11 whitted_fp whitted_sanitizers
+  PRIVATE whitted_warnings OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader_double embree
+          Threads::Threads)
+
+add_executable(whitted app/main.cpp)
+target_link_libraries(whitted PRIVATE whitted_core whitted_warnings)
+set_target_properties(whitted PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,24 @@
+#pragma once
+// What every accelerator reports about its build (Embree's BVHNStatistics,
+// pbrt's STAT_* counters and tinybvh's NodeCount/SAHCost, in one struct).
+
+#include <cstddef>
+#include <string>
+
+namespace whitted {
+
+struct AccelStats {
+  std::string name;
+  double build_ms = 0.0;
+  size_t primitives = 0;
+  size_t bytes = 0;
+  size_t nodes = 0;
+  size_t leaves = 0;
+  size_t max_depth = 0;
+  double avg_leaf_size = 0.0;
+  double sah_cost = 0.0;
+
+  double bytes_per_primitive() const { return primitives ? double(bytes) / double(primitives) : 0.0; }
+};
+
+}  // namespace whitted

@@ -1,0 +1,33 @@
+#pragma once
+// Brute force: every primitive tested for every ray. The reference every other
+// structure must match exactly.
+
+#include "accel/accel_stats.h"
+#include "scene/geometry.h"
+
+#include <span>
+
+namespace whitted {
+
+class ListAccel {
+ public:
+  struct Config {};
+  static constexpr const char* kName = "list";
+
+  ListAccel() = default;
+  explicit ListAccel(Config) {}
+
+  void build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres);
+  /// Closest hit in [ray.tmin, hit.t]; `hit.t` starts at ray.tmax.
+  bool intersect(const Ray& ray, Hit& hit) const;
+  /// Any hit in (ray.tmin, ray.tmax): stops at the first one (shadow rays).
+  bool occluded(const Ray& ray) const;
+  AccelStats stats() const { return stats_; }
+
+ private:
+  const Geometry* geometry_ = nullptr;
+  uint32_t count_ = 0;
+  AccelStats stats_;
+};
+
+}  // namespace whitted

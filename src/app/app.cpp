@@ -1,0 +1,60 @@
+#include "app/app.h"
+
+#include "app/render_command.h"
+#include "app/version.h"
+#include "core/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+namespace whitted {
+
+const char* version_string() {
+  static const std::string v = std::string("whitted ") + WHITTED_VERSION + " (" + WHITTED_GIT_SHA + ")";
+  return v.c_str();
+}
+
+int run_app(int argc, const char* const* argv) {
+  CLI::App app{"whitted: a recursive (Whitted) ray tracer and a laboratory for acceleration structures"};
+  app.set_version_flag("--version", version_string());
+  app.require_subcommand(1);
+  RenderArgs render_args;
+  for (int i = 0; i < argc; ++i) render_args.command_line += (i ? " " : "") + std::string(argv[i]);
+  CLI::App* render_cmd = add_render_command(app, render_args);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "whitted: %s\n", e.what());
+    std::fprintf(stderr, "Run 'whitted --help' for the commands and options.\n");
+    return kExitBadInput;
+  }
+
+  try {
+    if (render_cmd->parsed()) return run_render(render_args);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "whitted: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "whitted: %s\n", e.what());
+    return kExitInternal;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "whitted: out of memory\n");
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "whitted: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+  return kExitInternal;
+}
+
+}  // namespace whitted

@@ -1,0 +1,104 @@
+#include "app/render_command.h"
+
+#include "accel/accelerator.h"
+#include "app/app.h"
+#include "app/progress.h"
+#include "app/stats_json.h"
+#include "core/error.h"
+#include "image/image_io.h"
+#include "scene/io/load.h"
+#include "scene/limits.h"
+
+#include <chrono>
+#include <cstdio>
+
+namespace whitted {
+
+CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene to an EXR (linear) or PNG (sRGB) image");
+  cmd->add_option("scene", a.scene, "Scene file (.json, .obj)")->required();
+  cmd->add_option("-o,--output", a.output, "Output image (.exr or .png)")->required();
+  cmd->add_option("--width", a.width, "Image width in pixels (overrides the scene)")
+      ->check(CLI::Range(1, static_cast<int>(kMaxImageDimension)));
+  cmd->add_option("--height", a.height, "Image height in pixels (overrides the scene)")
+      ->check(CLI::Range(1, static_cast<int>(kMaxImageDimension)));
+  cmd->add_option("--spp", a.spp, "Samples per pixel, stratified")->check(CLI::Range(1, kMaxSpp));
+  cmd->add_option("--max-depth", a.max_depth, "Maximum ray depth (camera rays have depth 1)")
+      ->check(CLI::Range(0, kMaxDepth));
+  cmd->add_option("--min-contribution", a.min_contribution,
+                  "Skip secondary rays whose path weight is below this")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--accel", a.accel, "Acceleration structure")->default_val(a.accel);
+  cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--seed", a.seed, "Seed of the sample positions");
+  cmd->add_option("--stats", a.stats_path, "Write render statistics as JSON to this file");
+  cmd->add_flag("-q,--quiet", a.quiet, "No progress bar and no summary line");
+  return cmd;
+}
+
+int run_render(const RenderArgs& a) {
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  if (!is_supported_output(a.output))
+    throw InputError("-o " + a.output + ": unsupported output format (expected .exr or .png)");
+  bool known_accel = false;
+  for (const std::string& n : accelerator_names()) known_accel = known_accel || n == a.accel;
+  if (!known_accel) build_accelerator(a.accel, Geometry{});  // throws the listing error
+
+  Scene scene = load_scene(a.scene);
+  for (const std::string& w : scene.warnings.messages) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (a.width > 0) scene.image.width = a.width;
+  if (a.height > 0) scene.image.height = a.height;
+  if (int64_t{scene.image.width} * scene.image.height > kMaxImagePixels)
+    throw InputError("--width/--height: " + std::to_string(scene.image.width) + " x " +
+                     std::to_string(scene.image.height) + " pixels exceeds the limit of " +
+                     std::to_string(kMaxImagePixels));
+  if (a.spp > 0) scene.settings.spp = a.spp;
+  if (a.max_depth >= 0) scene.settings.max_depth = a.max_depth;
+  if (a.min_contribution >= 0) scene.settings.min_contribution = static_cast<float>(a.min_contribution);
+  const double load_s = std::chrono::duration<double>(clock::now() - t_start).count();
+
+  ProgressBar bar("rendering", !a.quiet);
+  RenderOptions options;
+  options.accel = a.accel;
+  options.threads = a.threads;
+  options.seed = a.seed;
+  options.progress = [&bar](int done, int total) { bar.update(done, total); };
+  RenderResult result = render(scene, options);
+  bar.finish();
+
+  ImageMetadata meta;
+  meta.software = version_string();
+  meta.command_line = a.command_line;
+  meta.scene = a.scene;
+  meta.accelerator = result.plan.accel;
+  meta.camera = scene.camera.type == CameraType::kPerspective ? "perspective" : "orthographic";
+  meta.spp = scene.settings.spp;
+  meta.max_depth = scene.settings.max_depth;
+  meta.threads = a.threads;
+  meta.seed = a.seed;
+  meta.render_time_s = result.render_s;
+  meta.build_time_ms = result.build_s * 1e3;
+  meta.rays_traced = result.counters.total();
+  write_image(a.output, result.film, meta);
+
+  RenderTimes times{load_s, result.build_s, result.render_s,
+                    std::chrono::duration<double>(clock::now() - t_start).count()};
+  if (!a.stats_path.empty()) write_text_file(a.stats_path, render_stats_json(a.scene, scene, result, times));
+  if (!a.quiet) {
+    const RayCounters& c = result.counters;
+    std::printf(
+        "rendered %dx%d spp=%d accel=%s in %.3f s (build %.3f s): %llu rays (camera %llu, shadow "
+        "%llu, reflection %llu, refraction %llu), %.2f Mrays/s -> %s\n",
+        scene.image.width, scene.image.height, scene.settings.spp, result.plan.accel.c_str(),
+        result.render_s, result.build_s, static_cast<unsigned long long>(c.total()),
+        static_cast<unsigned long long>(c.of(RayKind::kCamera)),
+        static_cast<unsigned long long>(c.of(RayKind::kShadow)),
+        static_cast<unsigned long long>(c.of(RayKind::kReflection)),
+        static_cast<unsigned long long>(c.of(RayKind::kRefraction)), mrays_per_second(result),
+        a.output.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace whitted

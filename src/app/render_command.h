@@ -1,0 +1,30 @@
+#pragma once
+// `whitted render SCENE -o OUT [options]`.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace whitted {
+
+struct RenderArgs {
+  std::string scene;
+  std::string output;
+  std::string accel = "list";
+  std::string stats_path;
+  int width = 0, height = 0, spp = 0, max_depth = -1;  ///< 0 / -1: keep the scene's
+  double min_contribution = -1.0;
+  int threads = 0;
+  uint64_t seed = 0;
+  bool quiet = false;
+  std::string command_line;
+};
+
+/// Declares the subcommand's options, filling `args` when parsed.
+CLI::App* add_render_command(CLI::App& app, RenderArgs& args);
+
+/// Runs it; returns the exit code (throws InputError / OutputError for the caller to map).
+int run_render(const RenderArgs& args);
+
+}  // namespace whitted

@@ -1,0 +1,73 @@
+#include "app/stats_json.h"
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+namespace whitted {
+
+double mrays_per_second(const RenderResult& r) {
+  return r.render_s > 0 ? static_cast<double>(r.counters.total()) / r.render_s * 1e-6 : 0.0;
+}
+
+std::string render_stats_json(const std::string& scene_path, const Scene& scene,
+                              const RenderResult& r, const RenderTimes& t) {
+  using nlohmann::json;
+  const RayCounters& c = r.counters;
+  json j;
+  j["scene"] = scene_path;
+  j["accel"] = r.plan.accel;
+  j["image"] = {scene.image.width, scene.image.height};
+  j["spp"] = scene.settings.spp;
+  j["max_depth"] = scene.settings.max_depth;
+  j["time_s"] = {{"load", t.load_s}, {"build", t.build_s}, {"render", t.render_s}, {"total", t.total_s}};
+  j["rays"] = {{"camera", c.of(RayKind::kCamera)},
+               {"shadow", c.of(RayKind::kShadow)},
+               {"reflection", c.of(RayKind::kReflection)},
+               {"refraction", c.of(RayKind::kRefraction)},
+               {"total", c.total()}};
+  j["hits"] = {{"camera", c.camera_hits}};
+  j["mrays_per_s"] = mrays_per_second(r);
+  j["plan"] = {{"shadow_rays", r.plan.shadow_rays},
+               {"reflection", r.plan.reflection},
+               {"refraction", r.plan.refraction},
+               {"fresnel", r.plan.fresnel},
+               {"accel", r.plan.accel},
+               {"accel_reason", r.plan.accel_reason}};
+  j["accel_stats"] = {{"name", r.accel.name},
+                      {"build_ms", r.accel.build_ms},
+                      {"primitives", r.accel.primitives},
+                      {"bytes", r.accel.bytes},
+                      {"bytes_per_prim", r.accel.bytes_per_primitive()},
+                      {"nodes", r.accel.nodes},
+                      {"leaves", r.accel.leaves},
+                      {"max_depth", r.accel.max_depth},
+                      {"avg_leaf_size", r.accel.avg_leaf_size},
+                      {"sah_cost", r.accel.sah_cost}};
+  j["primitives"] = {{"triangles", scene.geometry.triangle_count()},
+                     {"spheres", scene.geometry.sphere_radius.size()},
+                     {"quadrics", scene.geometry.quadrics.size()},
+                     {"planes", scene.geometry.plane_point.size()},
+                     {"unbounded_quadrics", scene.geometry.open_quadrics.size()}};
+  j["lights"] = scene.lights.size();
+  return j.dump(2) + "\n";
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path tmp = temporary_sibling(target);
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) {
+    discard_temporary(tmp);
+    throw OutputError(path + ": cannot write file");
+  }
+  commit_temporary(tmp, target);
+}
+
+}  // namespace whitted

@@ -1,0 +1,76 @@
+#include "geometry/triangle.h"
+
+namespace whitted {
+
+namespace {
+
+Vec3 permute(Vec3 v, int x, int y, int z) { return {v[x], v[y], v[z]}; }
+
+/// The 2D edge function a.x b.y - a.y b.x. Products of two floats are exact in
+/// double, so the one rounding of the difference keeps the exact sign and the
+/// value for a shared edge is the exact negation of its neighbour's: this is
+/// what makes the test watertight (the double fallback of Woop et al. always on).
+double edge_function(Vec3 a, Vec3 b) {
+  return static_cast<double>(a.x) * b.y - static_cast<double>(a.y) * b.x;
+}
+
+}  // namespace
+
+bool intersect_triangle(const Ray& ray, Vec3 p0, Vec3 p1, Vec3 p2, float tmax, TriangleHit& out) {
+  // Translate to the ray origin, permute so the dominant axis of d is z, shear so d = +z.
+  Vec3 p0t = p0 - ray.org, p1t = p1 - ray.org, p2t = p2 - ray.org;
+  int kz = max_dimension(abs(ray.dir));
+  int kx = kz + 1 == 3 ? 0 : kz + 1;
+  int ky = kx + 1 == 3 ? 0 : kx + 1;
+  Vec3 d = permute(ray.dir, kx, ky, kz);
+  if (d.z == 0.f || !std::isfinite(d.z)) return false;
+  p0t = permute(p0t, kx, ky, kz);
+  p1t = permute(p1t, kx, ky, kz);
+  p2t = permute(p2t, kx, ky, kz);
+  float sx = -d.x / d.z, sy = -d.y / d.z, sz = 1.f / d.z;
+  p0t.x += sx * p0t.z;
+  p0t.y += sy * p0t.z;
+  p1t.x += sx * p1t.z;
+  p1t.y += sy * p1t.z;
+  p2t.x += sx * p2t.z;
+  p2t.y += sy * p2t.z;
+
+  double e0 = edge_function(p1t, p2t);
+  double e1 = edge_function(p2t, p0t);
+  double e2 = edge_function(p0t, p1t);
+  if ((e0 < 0 || e1 < 0 || e2 < 0) && (e0 > 0 || e1 > 0 || e2 > 0)) return false;
+  double det = e0 + e1 + e2;
+  if (det == 0 || !std::isfinite(det)) return false;
+
+  p0t.z *= sz;
+  p1t.z *= sz;
+  p2t.z *= sz;
+  double t_scaled = e0 * p0t.z + e1 * p1t.z + e2 * p2t.z;
+  if (det < 0 && (t_scaled >= 0 || t_scaled < tmax * det)) return false;
+  if (det > 0 && (t_scaled <= 0 || t_scaled > tmax * det)) return false;
+
+  double inv_det = 1.0 / det;
+  float t = static_cast<float>(t_scaled * inv_det);
+  if (!(t < tmax)) return false;
+
+  // pbrt-v4's bound on the error of t: reject hits that might lie behind the origin.
+  float max_zt = max_component(abs(Vec3(p0t.z, p1t.z, p2t.z)));
+  float delta_z = gamma(3) * max_zt;
+  float max_xt = max_component(abs(Vec3(p0t.x, p1t.x, p2t.x)));
+  float max_yt = max_component(abs(Vec3(p0t.y, p1t.y, p2t.y)));
+  float delta_x = gamma(5) * (max_xt + max_zt);
+  float delta_y = gamma(5) * (max_yt + max_zt);
+  float delta_e = 2 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+  float max_e = static_cast<float>(std::fmax(std::fabs(e0), std::fmax(std::fabs(e1), std::fabs(e2))));
+  float delta_t = 3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) *
+                  static_cast<float>(std::fabs(inv_det));
+  if (t <= delta_t) return false;
+
+  out.t = t;
+  out.b0 = static_cast<float>(e0 * inv_det);
+  out.b1 = static_cast<float>(e1 * inv_det);
+  out.b2 = static_cast<float>(e2 * inv_det);
+  return true;
+}
+
+}  // namespace whitted

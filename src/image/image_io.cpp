@@ -1,0 +1,104 @@
+#include "image/image_io.h"
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace whitted {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+float linear_to_srgb(float v) {
+  if (!(v > 0.f)) return 0.f;  // also maps NaN to 0
+  if (v >= 1.f) return 1.f;
+  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.f / 2.4f) - 0.055f;
+}
+
+bool is_supported_output(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".exr" || ext == ".png";
+}
+
+void write_image(const std::string& path, const Film& film, const ImageMetadata& meta) {
+  const std::string ext = lower_extension(path);
+  if (!is_supported_output(path))
+    throw OutputError(path + ": unsupported output format '" + ext + "' (expected .exr or .png)");
+  const fs::path target(path);
+  const fs::path tmp = temporary_sibling(target);
+
+  auto out = OIIO::ImageOutput::create(ext.substr(1));
+  if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
+  const bool exr = ext == ".exr";
+  OIIO::ImageSpec spec(film.width, film.height, 3, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  spec.attribute("Software", meta.software);
+  spec.attribute("ImageDescription", meta.command_line);
+  if (exr) {
+    spec.attribute("compression", "zip");
+    spec.attribute("renderTimeSeconds", static_cast<float>(meta.render_time_s));
+    spec.attribute("samplesPerPixel", meta.spp);
+    spec.attribute("whitted:scene", meta.scene);
+    spec.attribute("whitted:accelerator", meta.accelerator);
+    spec.attribute("whitted:camera", meta.camera);
+    spec.attribute("whitted:maxDepth", meta.max_depth);
+    spec.attribute("whitted:spp", meta.spp);
+    spec.attribute("whitted:seed", std::to_string(meta.seed));
+    spec.attribute("whitted:threads", meta.threads);
+    spec.attribute("whitted:buildTimeMs", static_cast<float>(meta.build_time_ms));
+    spec.attribute("whitted:raysTraced", std::to_string(meta.rays_traced));
+  } else {
+    spec.attribute("oiio:ColorSpace", "sRGB");
+  }
+
+  bool ok = out->open(tmp.string(), spec);
+  if (ok) {
+    if (exr) {
+      ok = out->write_image(OIIO::TypeDesc::FLOAT, film.rgb.data());
+    } else {
+      std::vector<uint8_t> bytes(film.rgb.size());
+      for (size_t i = 0; i < bytes.size(); ++i)
+        bytes[i] = static_cast<uint8_t>(std::lround(linear_to_srgb(film.rgb[i]) * 255.f));
+      ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+    }
+    ok = out->close() && ok;
+  }
+  if (!ok) {
+    std::string err = out->geterror();
+    discard_temporary(tmp);
+    throw OutputError(path + ": cannot write image: " + (err.empty() ? "unknown error" : err));
+  }
+  commit_temporary(tmp, target);
+}
+
+ImageData read_image(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  ImageData img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.channels = spec.nchannels;
+  img.pixels.resize(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+    throw InputError(path + ": cannot read image: " + in->geterror());
+  for (const OIIO::ParamValue& p : spec.extra_attribs)
+    img.attributes[p.name().string()] = p.get_string();
+  in->close();
+  return img;
+}
+
+}  // namespace whitted

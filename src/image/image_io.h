@@ -1,0 +1,50 @@
+#pragma once
+// Image files through OpenImageIO (the only file that includes it). The format
+// follows the extension: .exr is linear float RGB with metadata, .png is
+// sRGB-encoded 8-bit. Writes go to a temporary file in the same folder that is
+// renamed over the target, so an existing image is never replaced by a partial one.
+
+#include "render/film.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace whitted {
+
+struct ImageMetadata {
+  std::string software;
+  std::string command_line;
+  std::string scene;
+  std::string accelerator;
+  std::string camera;
+  int spp = 1;
+  int max_depth = 0;
+  int threads = 0;
+  uint64_t seed = 0;
+  double render_time_s = 0.0;
+  double build_time_ms = 0.0;
+  uint64_t rays_traced = 0;
+};
+
+/// True for the extensions write_image understands (.exr, .png).
+bool is_supported_output(const std::string& path);
+
+/// Writes `film` to `path`. Throws OutputError when the file cannot be written.
+void write_image(const std::string& path, const Film& film, const ImageMetadata& meta);
+
+struct ImageData {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<float> pixels;                      ///< as stored (PNG values are sRGB-encoded)
+  std::map<std::string, std::string> attributes;  ///< every header attribute, as text
+};
+
+/// Reads any image OpenImageIO can. Throws InputError naming the file.
+ImageData read_image(const std::string& path);
+
+/// sRGB transfer function (IEC 61966-2-1) of a linear value clamped to [0, 1].
+float linear_to_srgb(float v);
+
+}  // namespace whitted

@@ -1,0 +1,30 @@
+#pragma once
+// Rays traced by kind; summed per tile and once per render, so counting needs
+// no atomics in the hot loop.
+
+#include "core/ray.h"
+
+#include <array>
+#include <cstdint>
+
+namespace whitted {
+
+struct RayCounters {
+  std::array<uint64_t, static_cast<size_t>(RayKind::kCount)> rays{};
+  uint64_t camera_hits = 0;
+
+  void count(RayKind k) { ++rays[static_cast<size_t>(k)]; }
+  uint64_t of(RayKind k) const { return rays[static_cast<size_t>(k)]; }
+  uint64_t total() const {
+    uint64_t t = 0;
+    for (uint64_t r : rays) t += r;
+    return t;
+  }
+  RayCounters& operator+=(const RayCounters& o) {
+    for (size_t i = 0; i < rays.size(); ++i) rays[i] += o.rays[i];
+    camera_hits += o.camera_hits;
+    return *this;
+  }
+};
+
+}  // namespace whitted

@@ -1,0 +1,85 @@
+#include "render/renderer.h"
+
+#include "accel/accelerator.h"
+#include "render/sampler.h"
+#include "render/whitted_integrator.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <xmmintrin.h>
+#include <pmmintrin.h>
+
+namespace whitted {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Flush-to-zero and denormals-are-zero, set alike in every worker for every
+/// structure (BENCH_RAYS.md): denormal arithmetic is slow and must not skew comparisons.
+void set_denormal_modes() {
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+}  // namespace
+
+RenderResult render(const Scene& scene, const RenderOptions& options) {
+  const int w = scene.image.width, h = scene.image.height;
+  RenderResult result{Film(w, h), {}, make_plan(scene, options.accel), {}, 0.0, 0.0};
+
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  auto t0 = std::chrono::steady_clock::now();
+  SceneIntersector intersector(scene.geometry, Accelerator{});
+  arena.execute([&] {
+    intersector = SceneIntersector(scene.geometry, build_accelerator(result.plan.accel, scene.geometry));
+  });
+  result.build_s = seconds_since(t0);
+  result.accel = intersector.stats();
+
+  const WhittedIntegrator integrator(scene, intersector, result.plan);
+  const PixelSampler sampler(scene.settings.spp, options.seed);
+  const int ts = options.tile_size;
+  const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
+  const int tiles = tiles_x * tiles_y;
+  const float aspect = static_cast<float>(w) / static_cast<float>(h);
+  const float inv_spp = 1.f / static_cast<float>(sampler.spp());
+  std::vector<RayCounters> tile_counters(static_cast<size_t>(tiles));
+  std::atomic<int> done{0};
+
+  t0 = std::chrono::steady_clock::now();
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
+      set_denormal_modes();
+      for (int tile = range.begin(); tile != range.end(); ++tile) {
+        RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
+        const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
+        for (int y = y0; y < std::min(y0 + ts, h); ++y) {
+          for (int x = x0; x < std::min(x0 + ts, w); ++x) {
+            const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
+            Color sum(0.f);
+            for (int s = 0; s < sampler.spp(); ++s) {
+              Vec2 off = sampler.sample(pixel, s);
+              Ray ray = scene.camera.generate((x + off.x) / w, (y + off.y) / h, aspect);
+              sum += integrator.trace_camera(ray, counters);
+            }
+            result.film.set(x, y, sum * inv_spp);
+          }
+        }
+        int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+        if (options.progress) options.progress(finished, tiles);
+      }
+    });
+  });
+  result.render_s = seconds_since(t0);
+  for (const RayCounters& c : tile_counters) result.counters += c;
+  return result;
+}
+
+}  // namespace whitted

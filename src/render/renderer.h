@@ -1,0 +1,38 @@
+#pragma once
+// Renders a scene into a film: tiles in parallel (oneTBB), every pixel a pure
+// function of (scene, options, pixel), so any thread count gives the same bytes.
+
+#include "accel/accel_stats.h"
+#include "render/film.h"
+#include "render/plan.h"
+#include "render/ray_counters.h"
+#include "scene/scene.h"
+
+#include <functional>
+#include <string>
+
+namespace whitted {
+
+struct RenderOptions {
+  std::string accel = "list";
+  int threads = 0;  ///< 0: all hardware threads
+  uint64_t seed = 0;
+  int tile_size = 16;
+  /// Called with (tiles done, tiles total) from worker threads, at most once per tile.
+  std::function<void(int, int)> progress;
+};
+
+struct RenderResult {
+  Film film;
+  RayCounters counters;
+  RenderPlan plan;
+  AccelStats accel;
+  double build_s = 0.0;
+  double render_s = 0.0;
+};
+
+/// Renders `scene` with its own settings and image size (apply overrides to the
+/// scene first). Throws InputError for an unknown accelerator.
+RenderResult render(const Scene& scene, const RenderOptions& options);
+
+}  // namespace whitted

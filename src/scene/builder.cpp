@@ -1,0 +1,175 @@
+#include "scene/builder.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace whitted {
+
+SceneBuilder::SceneBuilder(std::string path) {
+  scene_.path = std::move(path);
+  scene_.materials.push_back(default_material());
+}
+
+uint32_t SceneBuilder::add_material(Material m) {
+  scene_.materials.push_back(std::move(m));
+  return static_cast<uint32_t>(scene_.materials.size() - 1);
+}
+
+uint32_t SceneBuilder::new_object() { return scene_.object_count++; }
+
+void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
+                            std::span<const DVec3> normals, std::span<const uint32_t> materials) {
+  Geometry& g = scene_.geometry;
+  const uint32_t base = static_cast<uint32_t>(positions_.size());
+  const uint32_t object = new_object();
+  positions_.insert(positions_.end(), positions.begin(), positions.end());
+  if (!normals.empty()) {
+    if (!any_normals_) normals_.resize(base, DVec3(0.0));
+    any_normals_ = true;
+    normals_.insert(normals_.end(), normals.begin(), normals.end());
+  } else if (any_normals_) {
+    normals_.resize(positions_.size(), DVec3(0.0));
+  }
+  for (size_t i = 0; i < indices.size(); ++i) {
+    const glm::uvec3 t = indices[i];
+    g.tri_indices.push_back(t + glm::uvec3(base));
+    g.tri_material.push_back(materials.size() == 1 ? materials[0] : materials[i]);
+    g.tri_object.push_back(object);
+    for (int k = 0; k < 3; ++k) {
+      lo_ = glm::min(lo_, positions[t[k]]);
+      hi_ = glm::max(hi_, positions[t[k]]);
+    }
+  }
+}
+
+void SceneBuilder::add_sphere(DVec3 centre, double radius, uint32_t material) {
+  Geometry& g = scene_.geometry;
+  sphere_centres_.push_back(centre);
+  g.sphere_radius.push_back(static_cast<float>(radius));
+  g.sphere_material.push_back(material);
+  g.sphere_object.push_back(new_object());
+  lo_ = glm::min(lo_, centre - radius);
+  hi_ = glm::max(hi_, centre + radius);
+}
+
+void SceneBuilder::add_quadric(const std::array<double, 10>& coef, const DMat4& local_to_world,
+                               DVec3 clip_lo, DVec3 clip_hi, double radial_limit2,
+                               uint32_t material, uint32_t object) {
+  quadrics_.push_back({coef, local_to_world, clip_lo, clip_hi, radial_limit2, material, object});
+  Quadric q = make_quadric(coef, local_to_world, clip_lo, clip_hi, radial_limit2);
+  if (q.bounded()) {
+    for (int i = 0; i < 8; ++i) {
+      DVec3 c{i & 1 ? clip_hi.x : clip_lo.x, i & 2 ? clip_hi.y : clip_lo.y,
+              i & 4 ? clip_hi.z : clip_lo.z};
+      DVec3 w = DVec3(local_to_world * glm::dvec4(c, 1.0));
+      lo_ = glm::min(lo_, w);
+      hi_ = glm::max(hi_, w);
+    }
+  }
+}
+
+void SceneBuilder::add_plane(DVec3 point, DVec3 normal, uint32_t material) {
+  Geometry& g = scene_.geometry;
+  plane_points_.push_back(point);
+  g.plane_normal.push_back(Vec3(glm::normalize(normal)));
+  g.plane_material.push_back(material);
+  g.plane_object.push_back(new_object());
+}
+
+void SceneBuilder::bounds(DVec3& lo, DVec3& hi) const {
+  lo = lo_;
+  hi = hi_;
+}
+
+CameraSpec SceneBuilder::default_camera() const {
+  CameraSpec c;
+  DVec3 lo = lo_, hi = hi_;
+  if (!(lo.x <= hi.x)) lo = hi = DVec3(0.0);
+  DVec3 centre = 0.5 * (lo + hi);
+  double r = 0.5 * glm::length(hi - lo);
+  if (!(r > 0)) r = 1.0;
+  c.fov_y_deg = 45.0;
+  double dist = r / std::sin(22.5 * kPi / 180.0);
+  c.eye = centre + dist * glm::normalize(DVec3(0.3, 0.3, 1.0));
+  c.look_at = centre;
+  c.up = DVec3(0.0, 1.0, 0.0);
+  return c;
+}
+
+LightSpec SceneBuilder::default_light() const {
+  DVec3 lo = lo_, hi = hi_;
+  if (!(lo.x <= hi.x)) lo = hi = DVec3(0.0);
+  double r = 0.5 * glm::length(hi - lo);
+  if (!(r > 0)) r = 1.0;
+  LightSpec l;
+  l.light.type = LightType::kPoint;
+  l.position = 0.5 * (lo + hi) + r * DVec3(0.4, 1.2, 0.6);
+  return l;
+}
+
+Scene SceneBuilder::finish() {
+  Geometry& g = scene_.geometry;
+  const CameraSpec cam = camera_ ? *camera_ : default_camera();
+  const DVec3 origin = cam.eye;
+  scene_.origin = origin;
+
+  DVec3 forward = cam.look_at - cam.eye;
+  if (!(glm::length(forward) > 0))
+    throw InputError(scene_.path + ": /camera: eye and look_at coincide");
+  forward = glm::normalize(forward);
+  DVec3 right = glm::cross(forward, cam.up);
+  if (!(glm::length(right) > 1e-9 * glm::length(cam.up)))
+    throw InputError(scene_.path + ": /camera/up: parallel to the view direction");
+  right = glm::normalize(right);
+  DVec3 up = glm::cross(right, forward);
+  Camera& c = scene_.camera;
+  c.type = cam.type;
+  c.eye = Vec3(cam.eye - origin);
+  c.forward = Vec3(forward);
+  c.right = Vec3(right);
+  c.up = Vec3(up);
+  c.fov_y_deg = static_cast<float>(cam.fov_y_deg);
+  c.ortho_height = static_cast<float>(cam.ortho_height);
+
+  g.positions.resize(positions_.size());
+  for (size_t i = 0; i < positions_.size(); ++i) g.positions[i] = Vec3(positions_[i] - origin);
+  if (any_normals_) {
+    normals_.resize(positions_.size(), DVec3(0.0));
+    g.vertex_normals.resize(normals_.size());
+    for (size_t i = 0; i < normals_.size(); ++i) {
+      double len = glm::length(normals_[i]);
+      g.vertex_normals[i] = len > 0 ? Vec3(normals_[i] / len) : Vec3(0.f);
+    }
+  }
+  g.sphere_centre.resize(sphere_centres_.size());
+  for (size_t i = 0; i < sphere_centres_.size(); ++i)
+    g.sphere_centre[i] = Vec3(sphere_centres_[i] - origin);
+  g.plane_point.resize(plane_points_.size());
+  for (size_t i = 0; i < plane_points_.size(); ++i) g.plane_point[i] = Vec3(plane_points_[i] - origin);
+
+  const DMat4 rebase = glm::translate(DMat4(1.0), -origin);
+  for (const StagedQuadric& s : quadrics_) {
+    DMat4 l2w = rebase * s.local_to_world;
+    Quadric q = make_quadric(s.coef, l2w, s.lo, s.hi, s.radial);
+    if (q.bounded()) {
+      g.quadrics.push_back(q);
+      g.quadric_box.push_back(quadric_bounds(q, l2w));
+      g.quadric_material.push_back(s.material);
+      g.quadric_object.push_back(s.object);
+    } else {
+      g.open_quadrics.push_back(q);
+      g.open_quadric_material.push_back(s.material);
+      g.open_quadric_object.push_back(s.object);
+    }
+  }
+
+  for (const LightSpec& ls : lights_) {
+    Light l = ls.light;
+    l.position = Vec3(ls.position - origin);
+    double len = glm::length(ls.direction);
+    l.direction = len > 0 ? Vec3(ls.direction / len) : Vec3(0.f, -1.f, 0.f);
+    scene_.lights.push_back(l);
+  }
+  return std::move(scene_);
+}
+
+}  // namespace whitted

@@ -1,0 +1,85 @@
+#pragma once
+// Collects primitives in double-precision world coordinates from any loader,
+// then rebases them to a floating origin and converts to float once (DESIGN.md 1,
+// NUMERICS.md H7), so a scene placed at 1e6 renders like one at the origin.
+
+#include "core/aabb.h"
+#include "scene/scene.h"
+
+#include <array>
+#include <optional>
+#include <span>
+
+namespace whitted {
+
+struct CameraSpec {
+  CameraType type = CameraType::kPerspective;
+  DVec3 eye{0.0, 0.0, 5.0};
+  DVec3 look_at{0.0};
+  DVec3 up{0.0, 1.0, 0.0};
+  double fov_y_deg = 40.0;
+  double ortho_height = 2.0;
+};
+
+struct LightSpec {
+  Light light;       ///< radiance, attenuation, cone; position/direction below
+  DVec3 position{0.0};
+  DVec3 direction{0.0, -1.0, 0.0};
+};
+
+class SceneBuilder {
+ public:
+  explicit SceneBuilder(std::string path);
+
+  uint32_t add_material(Material m);
+  uint32_t new_object();
+
+  /// Triangles in world space, one object; `normals` empty or one per position;
+  /// `materials` one for all triangles or one per triangle.
+  void add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
+                std::span<const DVec3> normals, std::span<const uint32_t> materials);
+  void add_sphere(DVec3 centre, double radius, uint32_t material);
+  /// A quadric given in its local frame; unbounded when the clip box is infinite.
+  void add_quadric(const std::array<double, 10>& coef, const DMat4& local_to_world, DVec3 clip_lo,
+                   DVec3 clip_hi, double radial_limit2, uint32_t material, uint32_t object);
+  void add_plane(DVec3 point, DVec3 normal, uint32_t material);
+  void add_light(const LightSpec& l) { lights_.push_back(l); }
+
+  void set_camera(const CameraSpec& c) { camera_ = c; }
+  bool has_camera() const { return camera_.has_value(); }
+  bool has_lights() const { return !lights_.empty(); }
+  Scene& scene() { return scene_; }
+
+  /// World bounds of all bounded primitives (double).
+  void bounds(DVec3& lo, DVec3& hi) const;
+
+  /// The default framing of BENCH_RAYS.md / DESIGN.md 3 for files without a camera.
+  CameraSpec default_camera() const;
+  /// The default point light at c + r (0.4, 1.2, 0.6).
+  LightSpec default_light() const;
+
+  /// Rebase, convert to float and return the finished scene. Throws InputError
+  /// (naming the file) on a degenerate camera.
+  Scene finish();
+
+ private:
+  Scene scene_;
+  std::optional<CameraSpec> camera_;
+  std::vector<LightSpec> lights_;
+  // Double-precision staging, rebased in finish().
+  std::vector<DVec3> positions_, normals_;
+  bool any_normals_ = false;
+  std::vector<DVec3> sphere_centres_;
+  struct StagedQuadric {
+    std::array<double, 10> coef;
+    DMat4 local_to_world;
+    DVec3 lo, hi;
+    double radial;
+    uint32_t material, object;
+  };
+  std::vector<StagedQuadric> quadrics_;
+  std::vector<DVec3> plane_points_;
+  DVec3 lo_{INFINITY}, hi_{-INFINITY};
+};
+
+}  // namespace whitted

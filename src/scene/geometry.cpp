@@ -1,0 +1,161 @@
+#include "scene/geometry.h"
+
+#include "geometry/plane.h"
+#include "geometry/sphere.h"
+#include "geometry/triangle.h"
+
+namespace whitted {
+
+PrimKind Geometry::kind(uint32_t prim) const {
+  if (prim < sphere_begin()) return PrimKind::kTriangle;
+  if (prim < quadric_begin()) return PrimKind::kSphere;
+  if (prim < plane_begin()) return PrimKind::kQuadric;
+  if (prim < open_quadric_begin()) return PrimKind::kPlane;
+  return PrimKind::kUnboundedQuadric;
+}
+
+void Geometry::bounds(std::vector<Aabb>& boxes, std::vector<Vec3>& centres) const {
+  boxes.resize(bounded_count());
+  centres.resize(bounded_count());
+  for (uint32_t i = 0; i < triangle_count(); ++i) {
+    const glm::uvec3 v = tri_indices[i];
+    Aabb b = Aabb::of_point(positions[v.x]);
+    b.extend(positions[v.y]);
+    b.extend(positions[v.z]);
+    boxes[i] = b;
+  }
+  for (uint32_t i = 0; i < sphere_radius.size(); ++i) {
+    Vec3 r(sphere_radius[i]);
+    // Widen by one ulp-ish margin: centre +- r is rounded.
+    Vec3 margin = gamma(2) * (abs(sphere_centre[i]) + r);
+    boxes[sphere_begin() + i] = {sphere_centre[i] - r - margin, sphere_centre[i] + r + margin};
+  }
+  for (uint32_t i = 0; i < quadrics.size(); ++i) boxes[quadric_begin() + i] = quadric_box[i];
+  for (uint32_t i = 0; i < boxes.size(); ++i) centres[i] = boxes[i].centre();
+}
+
+bool Geometry::intersect(uint32_t prim, const Ray& ray, Hit& hit) const {
+  if (prim < sphere_begin()) {
+    const glm::uvec3 v = tri_indices[prim];
+    TriangleHit th;
+    // The tie rule needs hits at t == hit.t too, so test against the next float up.
+    if (!intersect_triangle(ray, positions[v.x], positions[v.y], positions[v.z],
+                            next_float_up(hit.t), th))
+      return false;
+    if (!(th.t > ray.tmin) || !hit.is_closer(th.t, prim)) return false;
+    hit = {th.t, prim, th.b1, th.b2};
+    return true;
+  }
+  float t;
+  if (prim < quadric_begin()) {
+    uint32_t i = prim - sphere_begin();
+    if (!intersect_sphere(ray, sphere_centre[i], sphere_radius[i], ray.tmin, next_float_up(hit.t), t))
+      return false;
+  } else {
+    if (!intersect_quadric(ray, quadrics[prim - quadric_begin()], ray.tmin, next_float_up(hit.t), t))
+      return false;
+  }
+  if (!hit.is_closer(t, prim)) return false;
+  hit = {t, prim, 0.f, 0.f};
+  return true;
+}
+
+bool Geometry::intersect_unbounded(const Ray& ray, Hit& hit) const {
+  bool found = false;
+  float t;
+  for (uint32_t i = 0; i < plane_point.size(); ++i) {
+    if (intersect_plane(ray, plane_point[i], plane_normal[i], ray.tmin, next_float_up(hit.t), t) &&
+        hit.is_closer(t, plane_begin() + i)) {
+      hit = {t, plane_begin() + i, 0.f, 0.f};
+      found = true;
+    }
+  }
+  for (uint32_t i = 0; i < open_quadrics.size(); ++i) {
+    if (intersect_quadric(ray, open_quadrics[i], ray.tmin, next_float_up(hit.t), t) &&
+        hit.is_closer(t, open_quadric_begin() + i)) {
+      hit = {t, open_quadric_begin() + i, 0.f, 0.f};
+      found = true;
+    }
+  }
+  return found;
+}
+
+uint32_t Geometry::material_of(uint32_t prim) const {
+  switch (kind(prim)) {
+    case PrimKind::kTriangle: return tri_material[prim];
+    case PrimKind::kSphere: return sphere_material[prim - sphere_begin()];
+    case PrimKind::kQuadric: return quadric_material[prim - quadric_begin()];
+    case PrimKind::kPlane: return plane_material[prim - plane_begin()];
+    case PrimKind::kUnboundedQuadric: return open_quadric_material[prim - open_quadric_begin()];
+  }
+  return 0;
+}
+
+SurfaceInfo Geometry::surface(const Ray& ray, const Hit& hit) const {
+  SurfaceInfo s{};
+  const uint32_t prim = hit.prim;
+  switch (kind(prim)) {
+    case PrimKind::kTriangle: {
+      const glm::uvec3 v = tri_indices[prim];
+      Vec3 p0 = positions[v.x], p1 = positions[v.y], p2 = positions[v.z];
+      float b0 = 1.f - hit.b1 - hit.b2;
+      TriangleHit th{hit.t, b0, hit.b1, hit.b2};
+      s.p = b0 * p0 + hit.b1 * p1 + hit.b2 * p2;
+      s.p_error = triangle_point_error(th, p0, p1, p2);
+      Vec3 n = glm::cross(p1 - p0, p2 - p0);
+      s.n_outward = glm::normalize(n);
+      s.n_shading = s.n_outward;
+      if (!vertex_normals.empty()) {
+        Vec3 ns = b0 * vertex_normals[v.x] + hit.b1 * vertex_normals[v.y] + hit.b2 * vertex_normals[v.z];
+        float len = glm::length(ns);
+        if (len > 0.f && std::isfinite(len)) {
+          ns /= len;
+          s.n_shading = glm::dot(ns, s.n_outward) < 0.f ? -ns : ns;
+        }
+      }
+      s.material = tri_material[prim];
+      s.object = tri_object[prim];
+      break;
+    }
+    case PrimKind::kSphere: {
+      uint32_t i = prim - sphere_begin();
+      SpherePoint sp = sphere_point(ray, hit.t, sphere_centre[i], sphere_radius[i]);
+      s.p = sp.p;
+      s.p_error = sp.error;
+      Vec3 radial = sp.p - sphere_centre[i];
+      float len = glm::length(radial);
+      s.n_outward = len > 0.f ? radial / len : -ray.dir;
+      s.n_shading = s.n_outward;
+      s.material = sphere_material[i];
+      s.object = sphere_object[i];
+      break;
+    }
+    case PrimKind::kQuadric:
+    case PrimKind::kUnboundedQuadric: {
+      bool bounded = kind(prim) == PrimKind::kQuadric;
+      uint32_t i = prim - (bounded ? quadric_begin() : open_quadric_begin());
+      const Quadric& q = bounded ? quadrics[i] : open_quadrics[i];
+      s.p = ray.at(hit.t);
+      // t is computed in double on the float ray, so the error is that of o + t d.
+      s.p_error = gamma(4) * (abs(ray.org) + abs(hit.t * ray.dir));
+      s.n_outward = quadric_normal(q, ray, hit.t);
+      s.n_shading = s.n_outward;
+      s.material = bounded ? quadric_material[i] : open_quadric_material[i];
+      s.object = bounded ? quadric_object[i] : open_quadric_object[i];
+      break;
+    }
+    case PrimKind::kPlane: {
+      uint32_t i = prim - plane_begin();
+      s.p = ray.at(hit.t);
+      s.p_error = gamma(5) * (abs(ray.org) + abs(hit.t * ray.dir) + abs(plane_point[i]));
+      s.n_outward = plane_normal[i];
+      s.n_shading = s.n_outward;
+      s.material = plane_material[i];
+      s.object = plane_object[i];
+      break;
+    }
+  }
+  return s;
+}
+
+}  // namespace whitted

@@ -1,0 +1,79 @@
+#pragma once
+// All primitives of a scene, stored once as structure-of-arrays per kind, under
+// one global id space: bounded triangles, then spheres, then quadrics; then the
+// unbounded planes and quadrics, which accelerators never see (DESIGN.md 1).
+
+#include "core/aabb.h"
+#include "core/math.h"
+#include "geometry/hit.h"
+#include "geometry/quadric.h"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace whitted {
+
+/// What the integrator needs to know about a hit.
+struct SurfaceInfo {
+  Vec3 p;               ///< hit point
+  Vec3 p_error;         ///< bound on the rounding error of p, per component
+  Vec3 n_outward;       ///< unit geometric normal pointing out of the object
+  Vec3 n_shading;       ///< unit shading normal, same side as n_outward
+  uint32_t material;
+  uint32_t object;
+};
+
+enum class PrimKind : uint8_t { kTriangle, kSphere, kQuadric, kPlane, kUnboundedQuadric };
+
+class Geometry {
+ public:
+  // Triangles: shared vertex arrays, one index triple per triangle.
+  std::vector<Vec3> positions;
+  std::vector<Vec3> vertex_normals;  ///< empty, or one per position (zero: use the face normal)
+  std::vector<glm::uvec3> tri_indices;
+  std::vector<uint32_t> tri_material, tri_object;
+  // Spheres.
+  std::vector<Vec3> sphere_centre;
+  std::vector<float> sphere_radius;
+  std::vector<uint32_t> sphere_material, sphere_object;
+  // Bounded quadrics (clipped, caps, ellipsoids).
+  std::vector<Quadric> quadrics;
+  std::vector<Aabb> quadric_box;
+  std::vector<uint32_t> quadric_material, quadric_object;
+  // Unbounded.
+  std::vector<Vec3> plane_point, plane_normal;
+  std::vector<uint32_t> plane_material, plane_object;
+  std::vector<Quadric> open_quadrics;
+  std::vector<uint32_t> open_quadric_material, open_quadric_object;
+
+  uint32_t triangle_count() const { return static_cast<uint32_t>(tri_indices.size()); }
+  uint32_t sphere_begin() const { return triangle_count(); }
+  uint32_t quadric_begin() const { return sphere_begin() + static_cast<uint32_t>(sphere_radius.size()); }
+  uint32_t bounded_count() const { return quadric_begin() + static_cast<uint32_t>(quadrics.size()); }
+  uint32_t plane_begin() const { return bounded_count(); }
+  uint32_t open_quadric_begin() const {
+    return plane_begin() + static_cast<uint32_t>(plane_point.size());
+  }
+  uint32_t primitive_count() const {
+    return open_quadric_begin() + static_cast<uint32_t>(open_quadrics.size());
+  }
+  bool has_unbounded() const { return bounded_count() != primitive_count(); }
+
+  PrimKind kind(uint32_t prim) const;
+
+  /// Box and centroid of every bounded primitive, in id order (what builders see).
+  void bounds(std::vector<Aabb>& boxes, std::vector<Vec3>& centres) const;
+
+  /// The one primitive test every structure shares: if `prim` is hit in
+  /// (ray.tmin, hit) under Hit's tie rule, update `hit` and return true.
+  bool intersect(uint32_t prim, const Ray& ray, Hit& hit) const;
+
+  /// Closest hit among the unbounded primitives (tested beside the structure).
+  bool intersect_unbounded(const Ray& ray, Hit& hit) const;
+
+  SurfaceInfo surface(const Ray& ray, const Hit& hit) const;
+  uint32_t material_of(uint32_t prim) const;
+};
+
+}  // namespace whitted

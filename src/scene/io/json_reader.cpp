@@ -1,0 +1,145 @@
+#include "scene/io/json_reader.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace whitted {
+
+namespace {
+
+std::string describe(const Json& j) {
+  std::string s = j.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+const char* type_name(const Json& j) {
+  switch (j.type()) {
+    case Json::value_t::null: return "null";
+    case Json::value_t::object: return "an object";
+    case Json::value_t::array: return "an array";
+    case Json::value_t::string: return "a string";
+    case Json::value_t::boolean: return "a boolean";
+    case Json::value_t::number_integer:
+    case Json::value_t::number_unsigned:
+    case Json::value_t::number_float: return "a number";
+    default: return "an unknown value";
+  }
+}
+
+}  // namespace
+
+Json JsonReader::parse(const std::string& text) const {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::string msg = e.what();
+    if (auto p = msg.find(": syntax error"); p != std::string::npos) msg = msg.substr(p + 2);
+    else if (auto q = msg.find("] "); q != std::string::npos) msg = msg.substr(q + 2);
+    throw InputError(file_ + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                     ": invalid JSON: " + msg);
+  }
+}
+
+void JsonReader::fail(const std::string& ptr, const std::string& what) const {
+  throw InputError(file_ + ": " + (ptr.empty() ? std::string("/") : ptr) + ": " + what);
+}
+
+std::string JsonReader::child(const std::string& ptr, std::string_view key) {
+  std::string out = ptr + "/";
+  for (char c : key) {  // RFC 6901 escaping
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+void JsonReader::expect_object(const Json& j, const std::string& ptr,
+                               std::initializer_list<std::string_view> allowed) const {
+  if (!j.is_object()) fail(ptr, std::string("expected an object, got ") + type_name(j));
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool ok = false;
+    for (std::string_view a : allowed) ok = ok || a == it.key();
+    if (!ok) {
+      std::string list;
+      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      fail(child(ptr, it.key()), "unknown key '" + it.key() + "' (expected one of: " + list + ")");
+    }
+  }
+}
+
+void JsonReader::expect_array(const Json& j, const std::string& ptr) const {
+  if (!j.is_array()) fail(ptr, std::string("expected an array, got ") + type_name(j));
+}
+
+double JsonReader::number(const Json& j, const std::string& ptr) const {
+  if (!j.is_number()) fail(ptr, std::string("expected a number, got ") + type_name(j));
+  double v = j.get<double>();
+  if (!std::isfinite(v)) fail(ptr, "expected a finite number, got " + describe(j));
+  return v;
+}
+
+double JsonReader::positive(const Json& j, const std::string& ptr) const {
+  double v = number(j, ptr);
+  if (!(v > 0)) fail(ptr, "expected a positive number, got " + describe(j));
+  return v;
+}
+
+double JsonReader::non_negative(const Json& j, const std::string& ptr) const {
+  double v = number(j, ptr);
+  if (!(v >= 0)) fail(ptr, "expected a non-negative number, got " + describe(j));
+  return v;
+}
+
+int64_t JsonReader::integer(const Json& j, const std::string& ptr, int64_t lo, int64_t hi) const {
+  if (!j.is_number_integer())
+    fail(ptr, std::string("expected an integer, got ") + (j.is_number() ? describe(j) : type_name(j)));
+  if (j.is_number_unsigned() && j.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))
+    fail(ptr, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "], got " + describe(j));
+  int64_t v = j.get<int64_t>();
+  if (v < lo || v > hi)
+    fail(ptr, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "], got " + describe(j));
+  return v;
+}
+
+bool JsonReader::boolean(const Json& j, const std::string& ptr) const {
+  if (!j.is_boolean()) fail(ptr, std::string("expected true or false, got ") + type_name(j));
+  return j.get<bool>();
+}
+
+std::string JsonReader::string(const Json& j, const std::string& ptr) const {
+  if (!j.is_string()) fail(ptr, std::string("expected a string, got ") + type_name(j));
+  return j.get<std::string>();
+}
+
+DVec3 JsonReader::vec3(const Json& j, const std::string& ptr) const {
+  if (!j.is_array() || j.size() != 3)
+    fail(ptr, "expected an array of 3 numbers, got " + describe(j));
+  return {number(j[0], child(ptr, 0)), number(j[1], child(ptr, 1)), number(j[2], child(ptr, 2))};
+}
+
+Color JsonReader::color(const Json& j, const std::string& ptr) const {
+  if (!j.is_array() || j.size() != 3)
+    fail(ptr, "expected an RGB array of 3 numbers, got " + describe(j));
+  return Color(non_negative(j[0], child(ptr, 0)), non_negative(j[1], child(ptr, 1)),
+               non_negative(j[2], child(ptr, 2)));
+}
+
+Color JsonReader::color_or_number(const Json& j, const std::string& ptr) const {
+  if (j.is_number()) return Color(static_cast<float>(non_negative(j, ptr)));
+  return color(j, ptr);
+}
+
+}  // namespace whitted

@@ -1,0 +1,55 @@
+#include "scene/io/load.h"
+
+#include "scene/io/json_loader.h"
+#include "scene/io/obj_loader.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace whitted {
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": read error");
+  return ss.str();
+}
+
+std::string file_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+std::string resolve_relative(const std::string& from, const std::string& name) {
+  std::filesystem::path p(name);
+  if (p.is_absolute()) return name;
+  return (std::filesystem::path(from).parent_path() / p).lexically_normal().string();
+}
+
+Scene load_scene(const std::string& path) {
+  const std::string ext = file_extension(path);
+  SceneBuilder builder(path);
+  if (ext == ".json") {
+    std::vector<std::string> stack;
+    load_json_scene(builder, path, DMat4(1.0), stack);
+    return builder.finish();
+  }
+  if (ext == ".obj") {
+    load_obj_mesh(builder, path, DMat4(1.0), std::nullopt);
+    builder.scene().warnings.add(path + ": no camera in an OBJ file; using the default framing");
+    builder.scene().warnings.add(path + ": no lights in an OBJ file; using the default point light");
+    builder.add_light(builder.default_light());
+    return builder.finish();
+  }
+  throw InputError(path + ": unsupported scene format '" + ext +
+                   "' (supported: .json, .obj)");
+}
+
+}  // namespace whitted

@@ -1,0 +1,22 @@
+#pragma once
+// Loads any supported scene file by extension.
+
+#include "scene/scene.h"
+
+#include <string>
+
+namespace whitted {
+
+/// Throws InputError (naming the file) for a missing, unreadable or invalid file.
+Scene load_scene(const std::string& path);
+
+/// Reads a whole file, or throws InputError naming it.
+std::string read_file(const std::string& path);
+
+/// Lower-case extension with the dot (".json").
+std::string file_extension(const std::string& path);
+
+/// `name` relative to the folder of the file `from` that names it.
+std::string resolve_relative(const std::string& from, const std::string& name);
+
+}  // namespace whitted

@@ -1,0 +1,45 @@
+#pragma once
+// A loaded scene: geometry, materials, lights, camera and render settings, in
+// float coordinates relative to a floating origin (DESIGN.md 1).
+
+#include "core/error.h"
+#include "scene/camera.h"
+#include "scene/geometry.h"
+#include "scene/material.h"
+
+#include <string>
+#include <vector>
+
+namespace whitted {
+
+struct RenderSettings {
+  int max_depth = 5;
+  float min_contribution = 0.f;
+  int spp = 1;
+  Color background{0.f};
+  Color ambient{0.f};
+  bool transmissive_shadows = false;
+};
+
+struct ImageSize {
+  int width = 640;
+  int height = 480;
+};
+
+struct Scene {
+  std::string path;
+  Geometry geometry;
+  std::vector<Material> materials;  ///< index 0 is the default grey
+  std::vector<Light> lights;
+  Camera camera;
+  RenderSettings settings;
+  ImageSize image;
+  DVec3 origin{0.0};  ///< world position of the floating origin (float coordinates are relative to it)
+  uint32_t object_count = 0;
+  Warnings warnings;
+};
+
+/// The grey diffuse material every object gets without a `material`.
+Material default_material();
+
+}  // namespace whitted
