@@ -1,1 +1,27 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
 
+add_executable(whitted_tests
+  accel/list_test.cpp
+  app/app_test.cpp
+  core/aabb_test.cpp
+  geometry/quadric_test.cpp
+  geometry/self_intersection_test.cpp
+  geometry/sphere_test.cpp
+  geometry/triangle_test.cpp
+  image/image_io_test.cpp
+  render/optics_test.cpp
+  render/medium_stack_test.cpp
+  render/render_test.cpp
+  render/sampler_test.cpp
+  scene/json_loader_test.cpp
+  scene/obj_loader_test.cpp
+  test_util.cpp
+)
+target_include_directories(whitted_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(whitted_tests PRIVATE whitted_core whitted_warnings GTest::gtest_main)
+target_compile_definitions(whitted_tests PRIVATE
+  WHITTED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  WHITTED_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  WHITTED_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+gtest_discover_tests(whitted_tests DISCOVERY_TIMEOUT 60)

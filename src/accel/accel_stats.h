@@ -18,7 +18,9 @@ struct AccelStats {
   double avg_leaf_size = 0.0;
   double sah_cost = 0.0;
 
-  double bytes_per_primitive() const { return primitives ? double(bytes) / double(primitives) : 0.0; }
+  double bytes_per_primitive() const {
+    return primitives ? double(bytes) / double(primitives) : 0.0;
+  }
 };
 
 }  // namespace whitted

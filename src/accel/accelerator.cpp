@@ -2,7 +2,6 @@
 
 #include "core/error.h"
 
-
 namespace whitted {
 
 namespace {
@@ -31,7 +30,9 @@ bool build_any(std::variant<Ts...>*, const std::string& name, const Geometry& g,
 
 }  // namespace
 
-std::vector<std::string> accelerator_names() { return names_of(static_cast<Accelerator*>(nullptr)); }
+std::vector<std::string> accelerator_names() {
+  return names_of(static_cast<Accelerator*>(nullptr));
+}
 
 Accelerator build_accelerator(const std::string& name, const Geometry& geometry) {
   std::vector<Aabb> boxes;

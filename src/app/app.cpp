@@ -13,12 +13,14 @@
 namespace whitted {
 
 const char* version_string() {
-  static const std::string v = std::string("whitted ") + WHITTED_VERSION + " (" + WHITTED_GIT_SHA + ")";
+  static const std::string v =
+      std::string("whitted ") + WHITTED_VERSION + " (" + WHITTED_GIT_SHA + ")";
   return v.c_str();
 }
 
 int run_app(int argc, const char* const* argv) {
-  CLI::App app{"whitted: a recursive (Whitted) ray tracer and a laboratory for acceleration structures"};
+  CLI::App app{
+      "whitted: a recursive (Whitted) ray tracer and a laboratory for acceleration structures"};
   app.set_version_flag("--version", version_string());
   app.require_subcommand(1);
   RenderArgs render_args;

@@ -1,13 +1,15 @@
 #include "app/progress.h"
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 namespace whitted {
 
 ProgressBar::ProgressBar(std::string title, bool enabled)
-    : title_(std::move(title)), enabled_(enabled && ::isatty(STDERR_FILENO)),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : title_(std::move(title)),
+      enabled_(enabled && ::isatty(STDERR_FILENO)),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 void ProgressBar::update(int done, int total) {
   if (!enabled_) return;

@@ -15,7 +15,8 @@
 namespace whitted {
 
 CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
-  CLI::App* cmd = app.add_subcommand("render", "Render a scene to an EXR (linear) or PNG (sRGB) image");
+  CLI::App* cmd =
+      app.add_subcommand("render", "Render a scene to an EXR (linear) or PNG (sRGB) image");
   cmd->add_option("scene", a.scene, "Scene file (.json, .obj)")->required();
   cmd->add_option("-o,--output", a.output, "Output image (.exr or .png)")->required();
   cmd->add_option("--width", a.width, "Image width in pixels (overrides the scene)")
@@ -29,7 +30,8 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
                   "Skip secondary rays whose path weight is below this")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--accel", a.accel, "Acceleration structure")->default_val(a.accel);
-  cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
   cmd->add_option("--seed", a.seed, "Seed of the sample positions");
   cmd->add_option("--stats", a.stats_path, "Write render statistics as JSON to this file");
   cmd->add_flag("-q,--quiet", a.quiet, "No progress bar and no summary line");
@@ -46,7 +48,8 @@ int run_render(const RenderArgs& a) {
   if (!known_accel) build_accelerator(a.accel, Geometry{});  // throws the listing error
 
   Scene scene = load_scene(a.scene);
-  for (const std::string& w : scene.warnings.messages) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  for (const std::string& w : scene.warnings.messages)
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (a.width > 0) scene.image.width = a.width;
   if (a.height > 0) scene.image.height = a.height;
   if (int64_t{scene.image.width} * scene.image.height > kMaxImagePixels)
@@ -55,7 +58,8 @@ int run_render(const RenderArgs& a) {
                      std::to_string(kMaxImagePixels));
   if (a.spp > 0) scene.settings.spp = a.spp;
   if (a.max_depth >= 0) scene.settings.max_depth = a.max_depth;
-  if (a.min_contribution >= 0) scene.settings.min_contribution = static_cast<float>(a.min_contribution);
+  if (a.min_contribution >= 0)
+    scene.settings.min_contribution = static_cast<float>(a.min_contribution);
   const double load_s = std::chrono::duration<double>(clock::now() - t_start).count();
 
   ProgressBar bar("rendering", !a.quiet);
@@ -84,7 +88,8 @@ int run_render(const RenderArgs& a) {
 
   RenderTimes times{load_s, result.build_s, result.render_s,
                     std::chrono::duration<double>(clock::now() - t_start).count()};
-  if (!a.stats_path.empty()) write_text_file(a.stats_path, render_stats_json(a.scene, scene, result, times));
+  if (!a.stats_path.empty())
+    write_text_file(a.stats_path, render_stats_json(a.scene, scene, result, times));
   if (!a.quiet) {
     const RayCounters& c = result.counters;
     std::printf(

@@ -24,7 +24,8 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
   j["image"] = {scene.image.width, scene.image.height};
   j["spp"] = scene.settings.spp;
   j["max_depth"] = scene.settings.max_depth;
-  j["time_s"] = {{"load", t.load_s}, {"build", t.build_s}, {"render", t.render_s}, {"total", t.total_s}};
+  j["time_s"] = {
+      {"load", t.load_s}, {"build", t.build_s}, {"render", t.render_s}, {"total", t.total_s}};
   j["rays"] = {{"camera", c.of(RayKind::kCamera)},
                {"shadow", c.of(RayKind::kShadow)},
                {"reflection", c.of(RayKind::kReflection)},

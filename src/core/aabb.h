@@ -37,18 +37,22 @@ struct Aabb {
 struct RayBoxData {
   Vec3 org;
   Vec3 inv_dir;
-  explicit RayBoxData(const Ray& r) : org(r.org), inv_dir(1.f / r.dir.x, 1.f / r.dir.y, 1.f / r.dir.z) {}
+  explicit RayBoxData(const Ray& r)
+      : org(r.org), inv_dir(1.f / r.dir.x, 1.f / r.dir.y, 1.f / r.dir.z) {}
 };
 
 /// Slab test over [tmin, tmax]. Conservative: the far distance is scaled by
 /// 1 + 2 gamma(3) (pbrt-v4, Ize 2013) so rounding never culls a box the ray
-/// touches; written so that a NaN slab (origin on a plane with d = 0) leaves the
-/// interval unchanged instead of rejecting. Returns the entry distance or +inf.
+/// touches; a NaN slab (origin on a plane with d = +-0) leaves the interval
+/// unchanged instead of rejecting. Returns the entry distance or +inf.
 inline float intersect_box(const Aabb& b, const RayBoxData& r, float tmin, float tmax) {
   constexpr float kFarScale = 1.f + 2.f * gamma(3);
   for (int a = 0; a < 3; ++a) {
     float t0 = (b.lo[a] - r.org[a]) * r.inv_dir[a];
     float t1 = (b.hi[a] - r.org[a]) * r.inv_dir[a];
+    // NaN only when d = 0 and the origin lies on a slab plane: the ray runs
+    // inside that slab's boundary, so the slab does not constrain it.
+    if (t0 != t0 || t1 != t1) continue;
     if (t0 > t1) std::swap(t0, t1);
     t1 *= kFarScale;
     tmin = t0 > tmin ? t0 : tmin;

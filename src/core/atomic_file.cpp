@@ -22,7 +22,8 @@ void commit_temporary(const fs::path& tmp, const fs::path& target) {
   fs::rename(tmp, target, ec);
   if (ec) {
     discard_temporary(tmp);
-    throw OutputError(target.string() + ": cannot move the finished file into place: " + ec.message());
+    throw OutputError(target.string() +
+                      ": cannot move the finished file into place: " + ec.message());
   }
 }
 

@@ -23,11 +23,19 @@ inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr float kMachineEpsilon = std::numeric_limits<float>::epsilon() * 0.5f;
 
 /// pbrt-v4 gamma(n) = n eps / (1 - n eps): a bound on the relative error of n roundings.
-constexpr float gamma(int n) { return (n * kMachineEpsilon) / (1 - n * kMachineEpsilon); }
+constexpr float gamma(int n) {
+  return (n * kMachineEpsilon) / (1 - n * kMachineEpsilon);
+}
 
-inline float max_component(Vec3 v) { return std::fmax(v.x, std::fmax(v.y, v.z)); }
-inline int max_dimension(Vec3 v) { return v.x > v.y ? (v.x > v.z ? 0 : 2) : (v.y > v.z ? 1 : 2); }
-inline Vec3 abs(Vec3 v) { return glm::abs(v); }
+inline float max_component(Vec3 v) {
+  return std::fmax(v.x, std::fmax(v.y, v.z));
+}
+inline int max_dimension(Vec3 v) {
+  return v.x > v.y ? (v.x > v.z ? 0 : 2) : (v.y > v.z ? 1 : 2);
+}
+inline Vec3 abs(Vec3 v) {
+  return glm::abs(v);
+}
 
 /// The next representable float towards +infinity (pbrt-v4 NextFloatUp).
 inline float next_float_up(float v) {
@@ -47,7 +55,9 @@ inline float next_float_down(float v) {
   return std::bit_cast<float>(bits);
 }
 
-inline bool is_finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+inline bool is_finite(Vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 inline bool is_finite(DVec3 v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }

@@ -15,8 +15,10 @@ inline Vec3 offset_ray_origin(Vec3 p, Vec3 err, Vec3 n, Vec3 w) {
   if (glm::dot(w, n) < 0.f) offset = -offset;
   Vec3 po = p + offset;
   for (int i = 0; i < 3; ++i) {
-    if (offset[i] > 0.f) po[i] = next_float_up(po[i]);
-    else if (offset[i] < 0.f) po[i] = next_float_down(po[i]);
+    if (offset[i] > 0.f)
+      po[i] = next_float_up(po[i]);
+    else if (offset[i] < 0.f)
+      po[i] = next_float_down(po[i]);
   }
   return po;
 }

@@ -18,9 +18,10 @@ struct Quadric {
   DVec3 clip_hi{INFINITY};
   double radial_limit2 = -1.0;  ///< >= 0: also keep only x^2 + z^2 <= this (disc caps)
 
-  bool bounded() const { return std::isfinite(clip_lo.x) && std::isfinite(clip_lo.y) &&
-                                std::isfinite(clip_lo.z) && std::isfinite(clip_hi.x) &&
-                                std::isfinite(clip_hi.y) && std::isfinite(clip_hi.z); }
+  bool bounded() const {
+    return std::isfinite(clip_lo.x) && std::isfinite(clip_lo.y) && std::isfinite(clip_lo.z) &&
+           std::isfinite(clip_hi.x) && std::isfinite(clip_hi.y) && std::isfinite(clip_hi.z);
+  }
 };
 
 /// Builds the quadric whose local frame maps to world by `local_to_world`.
@@ -37,6 +38,12 @@ int solve_quadratic(double a, double b, double c, double degenerate_a, double ro
 
 /// Closest hit in (tmin, tmax) that lies inside the clip region.
 bool intersect_quadric(const Ray& ray, const Quadric& q, float tmin, float tmax, float& t);
+
+/// Bound on the rounding error of the point o + t d (t itself is computed in
+/// double on the float ray, so this dominates for quadrics and planes).
+inline Vec3 ray_point_error(const Ray& ray, float t) {
+  return gamma(4) * (abs(ray.org) + abs(t * ray.dir));
+}
 
 /// Unit outward normal (the gradient's direction) at the hit at distance t.
 /// At a point where the gradient vanishes (a cone's apex) returns -ray.dir.

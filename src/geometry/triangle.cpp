@@ -4,7 +4,9 @@ namespace whitted {
 
 namespace {
 
-Vec3 permute(Vec3 v, int x, int y, int z) { return {v[x], v[y], v[z]}; }
+Vec3 permute(Vec3 v, int x, int y, int z) {
+  return {v[x], v[y], v[z]};
+}
 
 /// The 2D edge function a.x b.y - a.y b.x. Products of two floats are exact in
 /// double, so the one rounding of the difference keeps the exact sign and the
@@ -61,7 +63,8 @@ bool intersect_triangle(const Ray& ray, Vec3 p0, Vec3 p1, Vec3 p2, float tmax, T
   float delta_x = gamma(5) * (max_xt + max_zt);
   float delta_y = gamma(5) * (max_yt + max_zt);
   float delta_e = 2 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-  float max_e = static_cast<float>(std::fmax(std::fabs(e0), std::fmax(std::fabs(e1), std::fabs(e2))));
+  float max_e =
+      static_cast<float>(std::fmax(std::fabs(e0), std::fmax(std::fabs(e1), std::fabs(e2))));
   float delta_t = 3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) *
                   static_cast<float>(std::fabs(inv_det));
   if (t <= delta_t) return false;

@@ -17,7 +17,8 @@ namespace {
 
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -44,7 +45,8 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
   auto out = OIIO::ImageOutput::create(ext.substr(1));
   if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
   const bool exr = ext == ".exr";
-  OIIO::ImageSpec spec(film.width, film.height, 3, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(film.width, film.height, 3,
+                       exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
   spec.attribute("Software", meta.software);
   spec.attribute("ImageDescription", meta.command_line);
   if (exr) {

@@ -10,7 +10,9 @@
 namespace whitted {
 
 /// Mirror of wo about n (the reflected direction, leaving the surface).
-inline Vec3 reflect(Vec3 wo, Vec3 n) { return 2.f * glm::dot(wo, n) * n - wo; }
+inline Vec3 reflect(Vec3 wo, Vec3 n) {
+  return 2.f * glm::dot(wo, n) * n - wo;
+}
 
 /// Refracted direction for relative index eta = n_incident / n_transmitted, or
 /// nothing on total internal reflection (decided on sin^2 before any sqrt, so no

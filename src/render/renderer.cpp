@@ -8,10 +8,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <pmmintrin.h>
+#include <xmmintrin.h>
 #include <atomic>
 #include <chrono>
-#include <xmmintrin.h>
-#include <pmmintrin.h>
 
 namespace whitted {
 
@@ -38,7 +38,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   auto t0 = std::chrono::steady_clock::now();
   SceneIntersector intersector(scene.geometry, Accelerator{});
   arena.execute([&] {
-    intersector = SceneIntersector(scene.geometry, build_accelerator(result.plan.accel, scene.geometry));
+    intersector =
+        SceneIntersector(scene.geometry, build_accelerator(result.plan.accel, scene.geometry));
   });
   result.build_s = seconds_since(t0);
   result.accel = intersector.stats();
@@ -55,27 +56,28 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
 
   t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
-      set_denormal_modes();
-      for (int tile = range.begin(); tile != range.end(); ++tile) {
-        RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
-        const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
-        for (int y = y0; y < std::min(y0 + ts, h); ++y) {
-          for (int x = x0; x < std::min(x0 + ts, w); ++x) {
-            const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
-            Color sum(0.f);
-            for (int s = 0; s < sampler.spp(); ++s) {
-              Vec2 off = sampler.sample(pixel, s);
-              Ray ray = scene.camera.generate((x + off.x) / w, (y + off.y) / h, aspect);
-              sum += integrator.trace_camera(ray, counters);
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
+          set_denormal_modes();
+          for (int tile = range.begin(); tile != range.end(); ++tile) {
+            RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
+            const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
+            for (int y = y0; y < std::min(y0 + ts, h); ++y) {
+              for (int x = x0; x < std::min(x0 + ts, w); ++x) {
+                const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
+                Color sum(0.f);
+                for (int s = 0; s < sampler.spp(); ++s) {
+                  Vec2 off = sampler.sample(pixel, s);
+                  Ray ray = scene.camera.generate((x + off.x) / w, (y + off.y) / h, aspect);
+                  sum += integrator.trace_camera(ray, counters);
+                }
+                result.film.set(x, y, sum * inv_spp);
+              }
             }
-            result.film.set(x, y, sum * inv_spp);
+            int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+            if (options.progress) options.progress(finished, tiles);
           }
-        }
-        int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
-        if (options.progress) options.progress(finished, tiles);
-      }
-    });
+        });
   });
   result.render_s = seconds_since(t0);
   for (const RayCounters& c : tile_counters) result.counters += c;

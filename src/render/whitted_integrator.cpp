@@ -53,10 +53,12 @@ Color WhittedIntegrator::trace(const Ray& ray, int depth, Color weight, const Me
   return shade(ray, hit, depth, weight, media, counters);
 }
 
-Color WhittedIntegrator::transmittance(Vec3 origin, Vec3 dir, float dist, RayCounters& counters) const {
+Color WhittedIntegrator::transmittance(Vec3 origin, Vec3 dir, float dist,
+                                       RayCounters& counters) const {
   counters.count(RayKind::kShadow);
   Ray r{origin, dir, 0.f, dist};
-  if (!scene_.settings.transmissive_shadows) return intersector_.occluded(r) ? Color(0.f) : Color(1.f);
+  if (!scene_.settings.transmissive_shadows)
+    return intersector_.occluded(r) ? Color(0.f) : Color(1.f);
   // Walk through transmissive occluders, attenuating by each one's kt.
   Color T(1.f);
   for (int crossings = 0; crossings < 64; ++crossings) {
@@ -103,15 +105,18 @@ Color WhittedIntegrator::shade(const Ray& ray, const Hit& hit, int depth, Color 
       Color L = light_arriving(light, s.p, l, dist);
       if (!(max_component(L) > 0.f)) continue;
       const float ndl = glm::dot(ns, l);
-      if (ndl <= 0.f || glm::dot(n, l) <= 0.f) continue;  // no light, and no shadow ray, from behind
+      if (ndl <= 0.f || glm::dot(n, l) <= 0.f)
+        continue;  // no light, and no shadow ray, from behind
       Vec3 o = offset_ray_origin(s.p, s.p_error, n, l);
-      float shadow_dist = light.type == LightType::kDirectional ? kInfinity : glm::length(light.position - o);
+      float shadow_dist =
+          light.type == LightType::kDirectional ? kInfinity : glm::length(light.position - o);
       Color T = transmittance(o, l, shadow_dist, counters);
       if (!(max_component(T) > 0.f)) continue;
       float spec = 0.f;
       if (max_component(m.specular) > 0.f) {
-        float cos_s = m.specular_model == SpecularModel::kBlinn ? glm::dot(ns, glm::normalize(l + wo))
-                                                                : glm::dot(reflect(l, ns), wo);
+        float cos_s = m.specular_model == SpecularModel::kBlinn
+                          ? glm::dot(ns, glm::normalize(l + wo))
+                          : glm::dot(reflect(l, ns), wo);
         spec = cos_s > 0.f ? std::pow(cos_s, m.shininess) : 0.f;
       }
       c += T * L * (m.diffuse * ndl + m.specular * spec);

@@ -21,7 +21,8 @@ class WhittedIntegrator {
   Color trace_camera(const Ray& ray, RayCounters& counters) const;
 
  private:
-  Color trace(const Ray& ray, int depth, Color weight, const MediumStack& media, RayCounters& counters) const;
+  Color trace(const Ray& ray, int depth, Color weight, const MediumStack& media,
+              RayCounters& counters) const;
   Color shade(const Ray& ray, const Hit& hit, int depth, Color weight, const MediumStack& media,
               RayCounters& counters) const;
   /// Fraction of the light that reaches `origin` along `dir` within `dist`.

@@ -14,7 +14,9 @@ uint32_t SceneBuilder::add_material(Material m) {
   return static_cast<uint32_t>(scene_.materials.size() - 1);
 }
 
-uint32_t SceneBuilder::new_object() { return scene_.object_count++; }
+uint32_t SceneBuilder::new_object() {
+  return scene_.object_count++;
+}
 
 void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
                             std::span<const DVec3> normals, std::span<const uint32_t> materials) {
@@ -144,7 +146,8 @@ Scene SceneBuilder::finish() {
   for (size_t i = 0; i < sphere_centres_.size(); ++i)
     g.sphere_centre[i] = Vec3(sphere_centres_[i] - origin);
   g.plane_point.resize(plane_points_.size());
-  for (size_t i = 0; i < plane_points_.size(); ++i) g.plane_point[i] = Vec3(plane_points_[i] - origin);
+  for (size_t i = 0; i < plane_points_.size(); ++i)
+    g.plane_point[i] = Vec3(plane_points_[i] - origin);
 
   const DMat4 rebase = glm::translate(DMat4(1.0), -origin);
   for (const StagedQuadric& s : quadrics_) {

@@ -22,7 +22,7 @@ struct CameraSpec {
 };
 
 struct LightSpec {
-  Light light;       ///< radiance, attenuation, cone; position/direction below
+  Light light;  ///< radiance, attenuation, cone; position/direction below
   DVec3 position{0.0};
   DVec3 direction{0.0, -1.0, 0.0};
 };

@@ -49,10 +49,12 @@ bool Geometry::intersect(uint32_t prim, const Ray& ray, Hit& hit) const {
   float t;
   if (prim < quadric_begin()) {
     uint32_t i = prim - sphere_begin();
-    if (!intersect_sphere(ray, sphere_centre[i], sphere_radius[i], ray.tmin, next_float_up(hit.t), t))
+    if (!intersect_sphere(ray, sphere_centre[i], sphere_radius[i], ray.tmin, next_float_up(hit.t),
+                          t))
       return false;
   } else {
-    if (!intersect_quadric(ray, quadrics[prim - quadric_begin()], ray.tmin, next_float_up(hit.t), t))
+    if (!intersect_quadric(ray, quadrics[prim - quadric_begin()], ray.tmin, next_float_up(hit.t),
+                           t))
       return false;
   }
   if (!hit.is_closer(t, prim)) return false;
@@ -82,11 +84,16 @@ bool Geometry::intersect_unbounded(const Ray& ray, Hit& hit) const {
 
 uint32_t Geometry::material_of(uint32_t prim) const {
   switch (kind(prim)) {
-    case PrimKind::kTriangle: return tri_material[prim];
-    case PrimKind::kSphere: return sphere_material[prim - sphere_begin()];
-    case PrimKind::kQuadric: return quadric_material[prim - quadric_begin()];
-    case PrimKind::kPlane: return plane_material[prim - plane_begin()];
-    case PrimKind::kUnboundedQuadric: return open_quadric_material[prim - open_quadric_begin()];
+    case PrimKind::kTriangle:
+      return tri_material[prim];
+    case PrimKind::kSphere:
+      return sphere_material[prim - sphere_begin()];
+    case PrimKind::kQuadric:
+      return quadric_material[prim - quadric_begin()];
+    case PrimKind::kPlane:
+      return plane_material[prim - plane_begin()];
+    case PrimKind::kUnboundedQuadric:
+      return open_quadric_material[prim - open_quadric_begin()];
   }
   return 0;
 }
@@ -106,7 +113,8 @@ SurfaceInfo Geometry::surface(const Ray& ray, const Hit& hit) const {
       s.n_outward = glm::normalize(n);
       s.n_shading = s.n_outward;
       if (!vertex_normals.empty()) {
-        Vec3 ns = b0 * vertex_normals[v.x] + hit.b1 * vertex_normals[v.y] + hit.b2 * vertex_normals[v.z];
+        Vec3 ns =
+            b0 * vertex_normals[v.x] + hit.b1 * vertex_normals[v.y] + hit.b2 * vertex_normals[v.z];
         float len = glm::length(ns);
         if (len > 0.f && std::isfinite(len)) {
           ns /= len;
@@ -137,7 +145,7 @@ SurfaceInfo Geometry::surface(const Ray& ray, const Hit& hit) const {
       const Quadric& q = bounded ? quadrics[i] : open_quadrics[i];
       s.p = ray.at(hit.t);
       // t is computed in double on the float ray, so the error is that of o + t d.
-      s.p_error = gamma(4) * (abs(ray.org) + abs(hit.t * ray.dir));
+      s.p_error = ray_point_error(ray, hit.t);
       s.n_outward = quadric_normal(q, ray, hit.t);
       s.n_shading = s.n_outward;
       s.material = bounded ? quadric_material[i] : open_quadric_material[i];
@@ -147,7 +155,8 @@ SurfaceInfo Geometry::surface(const Ray& ray, const Hit& hit) const {
     case PrimKind::kPlane: {
       uint32_t i = prim - plane_begin();
       s.p = ray.at(hit.t);
-      s.p_error = gamma(5) * (abs(ray.org) + abs(hit.t * ray.dir) + abs(plane_point[i]));
+      // The plane's anchor point enters the distance computation too.
+      s.p_error = ray_point_error(ray, hit.t) + gamma(3) * abs(plane_point[i]);
       s.n_outward = plane_normal[i];
       s.n_shading = s.n_outward;
       s.material = plane_material[i];

@@ -16,10 +16,10 @@ namespace whitted {
 
 /// What the integrator needs to know about a hit.
 struct SurfaceInfo {
-  Vec3 p;               ///< hit point
-  Vec3 p_error;         ///< bound on the rounding error of p, per component
-  Vec3 n_outward;       ///< unit geometric normal pointing out of the object
-  Vec3 n_shading;       ///< unit shading normal, same side as n_outward
+  Vec3 p;          ///< hit point
+  Vec3 p_error;    ///< bound on the rounding error of p, per component
+  Vec3 n_outward;  ///< unit geometric normal pointing out of the object
+  Vec3 n_shading;  ///< unit shading normal, same side as n_outward
   uint32_t material;
   uint32_t object;
 };
@@ -49,8 +49,12 @@ class Geometry {
 
   uint32_t triangle_count() const { return static_cast<uint32_t>(tri_indices.size()); }
   uint32_t sphere_begin() const { return triangle_count(); }
-  uint32_t quadric_begin() const { return sphere_begin() + static_cast<uint32_t>(sphere_radius.size()); }
-  uint32_t bounded_count() const { return quadric_begin() + static_cast<uint32_t>(quadrics.size()); }
+  uint32_t quadric_begin() const {
+    return sphere_begin() + static_cast<uint32_t>(sphere_radius.size());
+  }
+  uint32_t bounded_count() const {
+    return quadric_begin() + static_cast<uint32_t>(quadrics.size());
+  }
   uint32_t plane_begin() const { return bounded_count(); }
   uint32_t open_quadric_begin() const {
     return plane_begin() + static_cast<uint32_t>(plane_point.size());

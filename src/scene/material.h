@@ -29,9 +29,9 @@ enum class LightType : uint8_t { kPoint, kDirectional, kSpot };
 
 struct Light {
   LightType type = LightType::kPoint;
-  Vec3 position{0.f};   ///< point and spot (rebased)
-  Vec3 direction{0.f};  ///< unit, the way the light travels (directional, spot)
-  Color radiance{1.f};  ///< colour x intensity
+  Vec3 position{0.f};               ///< point and spot (rebased)
+  Vec3 direction{0.f};              ///< unit, the way the light travels (directional, spot)
+  Color radiance{1.f};              ///< colour x intensity
   Vec3 attenuation{1.f, 0.f, 0.f};  ///< constant, linear, quadratic
   float cos_inner = 1.f;            ///< spot
   float cos_outer = 1.f;

@@ -34,7 +34,8 @@ struct Scene {
   Camera camera;
   RenderSettings settings;
   ImageSize image;
-  DVec3 origin{0.0};  ///< world position of the floating origin (float coordinates are relative to it)
+  DVec3 origin{
+      0.0};  ///< world position of the floating origin (float coordinates are relative to it)
   uint32_t object_count = 0;
   Warnings warnings;
 };

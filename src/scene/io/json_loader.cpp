@@ -55,9 +55,12 @@ class JsonSceneLoader {
     const Json* type = JsonReader::find(j, "type");
     if (!type) r_.fail(p, "missing required key 'type' (perspective or orthographic)");
     std::string t = r_.string(*type, p + "/type");
-    if (t == "perspective") c.type = CameraType::kPerspective;
-    else if (t == "orthographic") c.type = CameraType::kOrthographic;
-    else r_.fail(p + "/type", "expected 'perspective' or 'orthographic', got '" + t + "'");
+    if (t == "perspective")
+      c.type = CameraType::kPerspective;
+    else if (t == "orthographic")
+      c.type = CameraType::kOrthographic;
+    else
+      r_.fail(p + "/type", "expected 'perspective' or 'orthographic', got '" + t + "'");
     auto need = [&](const char* key) -> const Json& {
       const Json* v = JsonReader::find(j, key);
       if (!v) r_.fail(p, std::string("missing required key '") + key + "'");
@@ -67,18 +70,22 @@ class JsonSceneLoader {
     c.look_at = r_.vec3(need("look_at"), p + "/look_at");
     if (const Json* up = JsonReader::find(j, "up")) c.up = r_.vec3(*up, p + "/up");
     if (c.type == CameraType::kPerspective) {
-      if (JsonReader::find(j, "height")) r_.fail(p + "/height", "only orthographic cameras take 'height'");
+      if (JsonReader::find(j, "height"))
+        r_.fail(p + "/height", "only orthographic cameras take 'height'");
       if (const Json* f = JsonReader::find(j, "fov_y_deg")) {
         c.fov_y_deg = r_.number(*f, p + "/fov_y_deg");
         if (!(c.fov_y_deg > 0 && c.fov_y_deg < 180))
-          r_.fail(p + "/fov_y_deg", "expected a field of view in (0, 180) degrees, got " + f->dump());
+          r_.fail(p + "/fov_y_deg",
+                  "expected a field of view in (0, 180) degrees, got " + f->dump());
       }
     } else {
       if (JsonReader::find(j, "fov_y_deg"))
         r_.fail(p + "/fov_y_deg", "only perspective cameras take 'fov_y_deg'");
-      if (const Json* h = JsonReader::find(j, "height")) c.ortho_height = r_.positive(*h, p + "/height");
+      if (const Json* h = JsonReader::find(j, "height"))
+        c.ortho_height = r_.positive(*h, p + "/height");
     }
-    if (!(glm::length(c.look_at - c.eye) > 0)) r_.fail(p + "/look_at", "equals eye: no view direction");
+    if (!(glm::length(c.look_at - c.eye) > 0))
+      r_.fail(p + "/look_at", "equals eye: no view direction");
     DVec3 f = glm::normalize(c.look_at - c.eye);
     if (!(glm::length(c.up) > 0) || !(glm::length(glm::cross(f, glm::normalize(c.up))) > 1e-9))
       r_.fail(p + "/up", "is parallel to the view direction (or zero)");
@@ -98,8 +105,9 @@ class JsonSceneLoader {
   }
 
   void render(const Json& j, const Ptr& p) {
-    r_.expect_object(j, p, {"max_depth", "min_contribution", "spp", "background", "ambient",
-                            "transmissive_shadows"});
+    r_.expect_object(
+        j, p,
+        {"max_depth", "min_contribution", "spp", "background", "ambient", "transmissive_shadows"});
     RenderSettings& s = b_.scene().settings;
     if (const Json* v = JsonReader::find(j, "max_depth"))
       s.max_depth = static_cast<int>(r_.integer(*v, p + "/max_depth", 0, kMaxDepth));
@@ -107,7 +115,8 @@ class JsonSceneLoader {
       s.min_contribution = static_cast<float>(r_.non_negative(*v, p + "/min_contribution"));
     if (const Json* v = JsonReader::find(j, "spp"))
       s.spp = static_cast<int>(r_.integer(*v, p + "/spp", 1, kMaxSpp));
-    if (const Json* v = JsonReader::find(j, "background")) s.background = r_.color(*v, p + "/background");
+    if (const Json* v = JsonReader::find(j, "background"))
+      s.background = r_.color(*v, p + "/background");
     if (const Json* v = JsonReader::find(j, "ambient")) s.ambient = r_.color(*v, p + "/ambient");
     if (const Json* v = JsonReader::find(j, "transmissive_shadows"))
       s.transmissive_shadows = r_.boolean(*v, p + "/transmissive_shadows");
@@ -119,27 +128,36 @@ class JsonSceneLoader {
     for (auto it = j.begin(); it != j.end(); ++it) {
       const Ptr mp = JsonReader::child(p, it.key());
       const Json& m = it.value();
-      r_.expect_object(m, mp, {"ambient", "diffuse", "specular", "shininess", "reflective",
-                               "transmissive", "ior", "fresnel", "specular_model"});
+      r_.expect_object(m, mp,
+                       {"ambient", "diffuse", "specular", "shininess", "reflective", "transmissive",
+                        "ior", "fresnel", "specular_model"});
       Material mat = default_material();
       mat.name = it.key();
-      if (const Json* v = JsonReader::find(m, "diffuse")) mat.diffuse = r_.color(*v, mp + "/diffuse");
+      if (const Json* v = JsonReader::find(m, "diffuse"))
+        mat.diffuse = r_.color(*v, mp + "/diffuse");
       mat.ambient = mat.diffuse;
-      if (const Json* v = JsonReader::find(m, "ambient")) mat.ambient = r_.color(*v, mp + "/ambient");
-      if (const Json* v = JsonReader::find(m, "specular")) mat.specular = r_.color(*v, mp + "/specular");
+      if (const Json* v = JsonReader::find(m, "ambient"))
+        mat.ambient = r_.color(*v, mp + "/ambient");
+      if (const Json* v = JsonReader::find(m, "specular"))
+        mat.specular = r_.color(*v, mp + "/specular");
       if (const Json* v = JsonReader::find(m, "shininess"))
         mat.shininess = static_cast<float>(r_.non_negative(*v, mp + "/shininess"));
       if (const Json* v = JsonReader::find(m, "reflective"))
         mat.reflective = r_.color_or_number(*v, mp + "/reflective");
       if (const Json* v = JsonReader::find(m, "transmissive"))
         mat.transmissive = r_.color_or_number(*v, mp + "/transmissive");
-      if (const Json* v = JsonReader::find(m, "ior")) mat.ior = static_cast<float>(r_.positive(*v, mp + "/ior"));
-      if (const Json* v = JsonReader::find(m, "fresnel")) mat.fresnel = r_.boolean(*v, mp + "/fresnel");
+      if (const Json* v = JsonReader::find(m, "ior"))
+        mat.ior = static_cast<float>(r_.positive(*v, mp + "/ior"));
+      if (const Json* v = JsonReader::find(m, "fresnel"))
+        mat.fresnel = r_.boolean(*v, mp + "/fresnel");
       if (const Json* v = JsonReader::find(m, "specular_model")) {
         std::string s = r_.string(*v, mp + "/specular_model");
-        if (s == "phong") mat.specular_model = SpecularModel::kPhong;
-        else if (s == "blinn") mat.specular_model = SpecularModel::kBlinn;
-        else r_.fail(mp + "/specular_model", "expected 'phong' or 'blinn', got '" + s + "'");
+        if (s == "phong")
+          mat.specular_model = SpecularModel::kPhong;
+        else if (s == "blinn")
+          mat.specular_model = SpecularModel::kBlinn;
+        else
+          r_.fail(mp + "/specular_model", "expected 'phong' or 'blinn', got '" + s + "'");
       }
       material_ids_[it.key()] = b_.add_material(std::move(mat));
     }
@@ -150,16 +168,21 @@ class JsonSceneLoader {
     for (size_t i = 0; i < j.size(); ++i) {
       const Ptr lp = JsonReader::child(p, i);
       const Json& l = j[i];
-      r_.expect_object(l, lp, {"type", "position", "direction", "color", "intensity",
-                               "attenuation", "inner_deg", "outer_deg"});
+      r_.expect_object(l, lp,
+                       {"type", "position", "direction", "color", "intensity", "attenuation",
+                        "inner_deg", "outer_deg"});
       const Json* type = JsonReader::find(l, "type");
       if (!type) r_.fail(lp, "missing required key 'type' (point, directional or spot)");
       std::string t = r_.string(*type, lp + "/type");
       LightSpec s;
-      if (t == "point") s.light.type = LightType::kPoint;
-      else if (t == "directional") s.light.type = LightType::kDirectional;
-      else if (t == "spot") s.light.type = LightType::kSpot;
-      else r_.fail(lp + "/type", "expected 'point', 'directional' or 'spot', got '" + t + "'");
+      if (t == "point")
+        s.light.type = LightType::kPoint;
+      else if (t == "directional")
+        s.light.type = LightType::kDirectional;
+      else if (t == "spot")
+        s.light.type = LightType::kSpot;
+      else
+        r_.fail(lp + "/type", "expected 'point', 'directional' or 'spot', got '" + t + "'");
       const bool positional = s.light.type != LightType::kDirectional;
       const bool directed = s.light.type != LightType::kPoint;
       auto need = [&](const char* key) -> const Json& {
@@ -168,10 +191,13 @@ class JsonSceneLoader {
         return *v;
       };
       auto refuse = [&](const char* key) {
-        if (JsonReader::find(l, key)) r_.fail(JsonReader::child(lp, key), "a " + t + " light takes no '" + key + "'");
+        if (JsonReader::find(l, key))
+          r_.fail(JsonReader::child(lp, key), "a " + t + " light takes no '" + key + "'");
       };
-      if (positional) s.position = DVec3(xf * glm::dvec4(r_.vec3(need("position"), lp + "/position"), 1.0));
-      else refuse("position");
+      if (positional)
+        s.position = DVec3(xf * glm::dvec4(r_.vec3(need("position"), lp + "/position"), 1.0));
+      else
+        refuse("position");
       if (directed) {
         DVec3 d = r_.vec3(need("direction"), lp + "/direction");
         if (!(glm::length(d) > 0)) r_.fail(lp + "/direction", "is the zero vector");
@@ -189,16 +215,22 @@ class JsonSceneLoader {
         if (!positional) r_.fail(lp + "/attenuation", "directional lights have no falloff");
         DVec3 a = r_.vec3(*v, lp + "/attenuation");
         if (a.x < 0 || a.y < 0 || a.z < 0 || !(a.x + a.y + a.z > 0))
-          r_.fail(lp + "/attenuation", "expected non-negative [constant, linear, quadratic], not all zero");
+          r_.fail(lp + "/attenuation",
+                  "expected non-negative [constant, linear, quadratic], not all zero");
         s.light.attenuation = Vec3(a);
       }
       if (s.light.type == LightType::kSpot) {
         double inner = 0, outer = 30;
-        if (const Json* v = JsonReader::find(l, "outer_deg")) outer = r_.number(*v, lp + "/outer_deg");
-        if (const Json* v = JsonReader::find(l, "inner_deg")) inner = r_.number(*v, lp + "/inner_deg");
-        else inner = outer;
-        if (!(outer > 0 && outer <= 180)) r_.fail(lp + "/outer_deg", "expected an angle in (0, 180]");
-        if (!(inner >= 0 && inner <= outer)) r_.fail(lp + "/inner_deg", "expected an angle in [0, outer_deg]");
+        if (const Json* v = JsonReader::find(l, "outer_deg"))
+          outer = r_.number(*v, lp + "/outer_deg");
+        if (const Json* v = JsonReader::find(l, "inner_deg"))
+          inner = r_.number(*v, lp + "/inner_deg");
+        else
+          inner = outer;
+        if (!(outer > 0 && outer <= 180))
+          r_.fail(lp + "/outer_deg", "expected an angle in (0, 180]");
+        if (!(inner >= 0 && inner <= outer))
+          r_.fail(lp + "/inner_deg", "expected an angle in [0, outer_deg]");
         s.light.cos_inner = static_cast<float>(std::cos(inner * kPi / 180.0));
         s.light.cos_outer = static_cast<float>(std::cos(outer * kPi / 180.0));
       } else {
@@ -227,20 +259,25 @@ class JsonSceneLoader {
     DMat4 m(1.0);
     if (const Json* mat = JsonReader::find(*t, "matrix")) {
       if (t->size() != 1) r_.fail(p, "'matrix' cannot be combined with translate/rotate_deg/scale");
-      if (!mat->is_array() || mat->size() != 16) r_.fail(p + "/matrix", "expected 16 numbers (row-major)");
+      if (!mat->is_array() || mat->size() != 16)
+        r_.fail(p + "/matrix", "expected 16 numbers (row-major)");
       for (int row = 0; row < 4; ++row)
         for (int col = 0; col < 4; ++col)
-          m[col][row] = r_.number((*mat)[row * 4 + col], JsonReader::child(p + "/matrix", row * 4 + col));
+          m[col][row] =
+              r_.number((*mat)[row * 4 + col], JsonReader::child(p + "/matrix", row * 4 + col));
       if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1)
         r_.fail(p + "/matrix", "expected an affine matrix (last row 0 0 0 1)");
     } else {
       DVec3 scale(1.0), rot(0.0), trans(0.0);
       if (const Json* s = JsonReader::find(*t, "scale")) {
-        if (s->is_number()) scale = DVec3(r_.number(*s, p + "/scale"));
-        else scale = r_.vec3(*s, p + "/scale");
+        if (s->is_number())
+          scale = DVec3(r_.number(*s, p + "/scale"));
+        else
+          scale = r_.vec3(*s, p + "/scale");
       }
       if (const Json* r = JsonReader::find(*t, "rotate_deg")) rot = r_.vec3(*r, p + "/rotate_deg");
-      if (const Json* tr = JsonReader::find(*t, "translate")) trans = r_.vec3(*tr, p + "/translate");
+      if (const Json* tr = JsonReader::find(*t, "translate"))
+        trans = r_.vec3(*tr, p + "/translate");
       m = glm::translate(DMat4(1.0), trans);
       m = glm::rotate(m, glm::radians(rot.z), DVec3(0, 0, 1));
       m = glm::rotate(m, glm::radians(rot.y), DVec3(0, 1, 0));
@@ -290,13 +327,16 @@ class JsonSceneLoader {
       const uint32_t m = material_ref(o, p);
       const DMat4 xf = transform(o, p, parent);
       double s;
-      if (is_similarity(xf, s)) b_.add_sphere(DVec3(xf * glm::dvec4(c, 1.0)), r * s, m);
-      else add_ellipsoid(b_, xf, c, DVec3(r), m);  // exact: a sheared sphere is an ellipsoid
+      if (is_similarity(xf, s))
+        b_.add_sphere(DVec3(xf * glm::dvec4(c, 1.0)), r * s, m);
+      else
+        add_ellipsoid(b_, xf, c, DVec3(r), m);  // exact: a sheared sphere is an ellipsoid
     } else if (t == "ellipsoid") {
       r_.expect_object(o, p, {"type", "center", "radii", "material", "transform"});
       const DVec3 c = need_vec3(o, p, "center");
       const DVec3 radii = need_vec3(o, p, "radii");
-      if (!(radii.x > 0 && radii.y > 0 && radii.z > 0)) r_.fail(p + "/radii", "expected three positive radii");
+      if (!(radii.x > 0 && radii.y > 0 && radii.z > 0))
+        r_.fail(p + "/radii", "expected three positive radii");
       const uint32_t m = material_ref(o, p);
       add_ellipsoid(b_, transform(o, p, parent), c, radii, m);
     } else if (t == "plane") {
@@ -312,9 +352,11 @@ class JsonSceneLoader {
       r_.expect_object(o, p, {"type", "vertices", "material", "transform"});
       const Json* v = JsonReader::find(o, "vertices");
       if (!v) r_.fail(p, "missing required key 'vertices'");
-      if (!v->is_array() || v->size() != 3) r_.fail(p + "/vertices", "expected 3 vertices [[x,y,z],[x,y,z],[x,y,z]]");
+      if (!v->is_array() || v->size() != 3)
+        r_.fail(p + "/vertices", "expected 3 vertices [[x,y,z],[x,y,z],[x,y,z]]");
       std::vector<DVec3> pos;
-      for (size_t k = 0; k < 3; ++k) pos.push_back(r_.vec3((*v)[k], JsonReader::child(p + "/vertices", k)));
+      for (size_t k = 0; k < 3; ++k)
+        pos.push_back(r_.vec3((*v)[k], JsonReader::child(p + "/vertices", k)));
       const uint32_t m = material_ref(o, p);
       add_mesh_data(pos, {glm::uvec3(0, 1, 2)}, {}, transform(o, p, parent), m);
     } else if (t == "mesh") {
@@ -337,32 +379,42 @@ class JsonSceneLoader {
         r_.expect_object(*clip, p + "/clip", {"min", "max"});
         lo = need_vec3(*clip, p + "/clip", "min");
         hi = need_vec3(*clip, p + "/clip", "max");
-        if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) r_.fail(p + "/clip", "min exceeds max");
+        if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
+          r_.fail(p + "/clip", "min exceeds max");
       }
       const uint32_t m = material_ref(o, p);
       b_.add_quadric(c, transform(o, p, parent), lo, hi, -1.0, m, b_.new_object());
     } else if (t == "cylinder" || t == "cone" || t == "paraboloid") {
       if (t == "cone")
-        r_.expect_object(o, p, {"type", "base", "axis", "radius", "top_radius", "capped", "material", "transform"});
+        r_.expect_object(
+            o, p,
+            {"type", "base", "axis", "radius", "top_radius", "capped", "material", "transform"});
       else
-        r_.expect_object(o, p, {"type", "base", "axis", "radius", "capped", "material", "transform"});
+        r_.expect_object(o, p,
+                         {"type", "base", "axis", "radius", "capped", "material", "transform"});
       const DVec3 base = need_vec3(o, p, "base");
       const DVec3 axis = need_axis(o, p);
       const double r = need_positive(o, p, "radius");
       double top = t == "cylinder" ? r : 0.0;
-      if (const Json* tr = JsonReader::find(o, "top_radius")) top = r_.non_negative(*tr, p + "/top_radius");
+      if (const Json* tr = JsonReader::find(o, "top_radius"))
+        top = r_.non_negative(*tr, p + "/top_radius");
       const bool cap = capped(o, p);
       const uint32_t m = material_ref(o, p);
       const DMat4 xf = transform(o, p, parent);
-      if (t == "paraboloid") add_paraboloid(b_, xf, base, axis, r, cap, m);
-      else add_cone(b_, xf, base, axis, r, top, cap, m);
+      if (t == "paraboloid")
+        add_paraboloid(b_, xf, base, axis, r, cap, m);
+      else
+        add_cone(b_, xf, base, axis, r, top, cap, m);
     } else if (t == "hyperboloid") {
-      r_.expect_object(o, p, {"type", "base", "axis", "radius", "end_radius", "capped", "material", "transform"});
+      r_.expect_object(
+          o, p,
+          {"type", "base", "axis", "radius", "end_radius", "capped", "material", "transform"});
       const DVec3 base = need_vec3(o, p, "base");
       const DVec3 axis = need_axis(o, p);
       const double r = need_positive(o, p, "radius");
       const double end = need_positive(o, p, "end_radius");
-      if (!(end > r)) r_.fail(p + "/end_radius", "expected a value larger than 'radius' (the waist)");
+      if (!(end > r))
+        r_.fail(p + "/end_radius", "expected a value larger than 'radius' (the waist)");
       const bool cap = capped(o, p);
       const uint32_t m = material_ref(o, p);
       add_hyperboloid(b_, transform(o, p, parent), base, axis, r, end, cap, m);
@@ -389,13 +441,15 @@ class JsonSceneLoader {
   }
 
   void mesh(const Json& o, const Ptr& p, const DMat4& parent) {
-    r_.expect_object(o, p, {"type", "positions", "indices", "normals", "file", "material", "transform"});
+    r_.expect_object(o, p,
+                     {"type", "positions", "indices", "normals", "file", "material", "transform"});
     const Json* file = JsonReader::find(o, "file");
     const bool has_inline = JsonReader::find(o, "positions") || JsonReader::find(o, "indices") ||
                             JsonReader::find(o, "normals");
     const DMat4 xf = transform(o, p, parent);
     if (file) {
-      if (has_inline) r_.fail(p, "a mesh takes either 'file' or inline positions/indices, not both");
+      if (has_inline)
+        r_.fail(p, "a mesh takes either 'file' or inline positions/indices, not both");
       std::string name = r_.string(*file, p + "/file");
       std::string resolved = resolve_relative(path_, name);
       std::optional<uint32_t> m;
@@ -416,13 +470,14 @@ class JsonSceneLoader {
     const size_t nv = pj->size() / 3;
     std::vector<DVec3> pos(nv);
     for (size_t i = 0; i < nv; ++i)
-      for (int k = 0; k < 3; ++k) pos[i][k] = r_.number((*pj)[3 * i + k], JsonReader::child(p + "/positions", 3 * i + k));
+      for (int k = 0; k < 3; ++k)
+        pos[i][k] = r_.number((*pj)[3 * i + k], JsonReader::child(p + "/positions", 3 * i + k));
     std::vector<glm::uvec3> idx(ij->size() / 3);
     for (size_t i = 0; i < idx.size(); ++i)
       for (int k = 0; k < 3; ++k)
-        idx[i][k] = static_cast<uint32_t>(
-            r_.integer((*ij)[3 * i + k], JsonReader::child(p + "/indices", 3 * i + k), 0,
-                       static_cast<int64_t>(nv) - 1));
+        idx[i][k] = static_cast<uint32_t>(r_.integer((*ij)[3 * i + k],
+                                                     JsonReader::child(p + "/indices", 3 * i + k),
+                                                     0, static_cast<int64_t>(nv) - 1));
     std::vector<DVec3> normals;
     if (const Json* nj = JsonReader::find(o, "normals")) {
       r_.expect_array(*nj, p + "/normals");

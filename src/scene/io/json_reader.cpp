@@ -15,16 +15,40 @@ std::string describe(const Json& j) {
 
 const char* type_name(const Json& j) {
   switch (j.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::object: return "an object";
-    case Json::value_t::array: return "an array";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::boolean: return "a boolean";
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::object:
+      return "an object";
+    case Json::value_t::array:
+      return "an array";
+    case Json::value_t::string:
+      return "a string";
+    case Json::value_t::boolean:
+      return "a boolean";
     case Json::value_t::number_integer:
     case Json::value_t::number_unsigned:
-    case Json::value_t::number_float: return "a number";
-    default: return "an unknown value";
+    case Json::value_t::number_float:
+      return "a number";
+    default:
+      return "an unknown value";
   }
+}
+
+}  // namespace
+
+namespace {
+
+std::string line_column(const std::string& text, size_t byte) {
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return std::to_string(line) + ":" + std::to_string(col);
 }
 
 }  // namespace
@@ -33,20 +57,23 @@ Json JsonReader::parse(const std::string& text) const {
   try {
     return Json::parse(text);
   } catch (const Json::parse_error& e) {
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
     std::string msg = e.what();
-    if (auto p = msg.find(": syntax error"); p != std::string::npos) msg = msg.substr(p + 2);
-    else if (auto q = msg.find("] "); q != std::string::npos) msg = msg.substr(q + 2);
-    throw InputError(file_ + ":" + std::to_string(line) + ":" + std::to_string(col) +
+    if (auto p = msg.find(": syntax error"); p != std::string::npos)
+      msg = msg.substr(p + 2);
+    else if (auto q = msg.find("] "); q != std::string::npos)
+      msg = msg.substr(q + 2);
+    throw InputError(file_ + ":" + line_column(text, e.byte > 0 ? e.byte - 1 : 0) +
                      ": invalid JSON: " + msg);
+  } catch (const Json::exception& e) {
+    // Numbers beyond double range ("1e999") are reported without a position;
+    // find the quoted token to give one.
+    std::string msg = e.what();
+    if (auto q = msg.find("] "); q != std::string::npos) msg = msg.substr(q + 2);
+    std::string where;
+    if (auto a = msg.find('\''), b = msg.rfind('\''); a != std::string::npos && b > a)
+      if (auto at = text.find(msg.substr(a + 1, b - a - 1)); at != std::string::npos)
+        where = ":" + line_column(text, at);
+    throw InputError(file_ + where + ": invalid JSON: " + msg + " (expected a finite number)");
   }
 }
 
@@ -57,9 +84,12 @@ void JsonReader::fail(const std::string& ptr, const std::string& what) const {
 std::string JsonReader::child(const std::string& ptr, std::string_view key) {
   std::string out = ptr + "/";
   for (char c : key) {  // RFC 6901 escaping
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -103,7 +133,8 @@ double JsonReader::non_negative(const Json& j, const std::string& ptr) const {
 
 int64_t JsonReader::integer(const Json& j, const std::string& ptr, int64_t lo, int64_t hi) const {
   if (!j.is_number_integer())
-    fail(ptr, std::string("expected an integer, got ") + (j.is_number() ? describe(j) : type_name(j)));
+    fail(ptr,
+         std::string("expected an integer, got ") + (j.is_number() ? describe(j) : type_name(j)));
   if (j.is_number_unsigned() && j.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))
     fail(ptr, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
                   "], got " + describe(j));

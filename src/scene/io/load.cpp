@@ -12,7 +12,8 @@ namespace whitted {
 
 std::string read_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::ostringstream ss;
@@ -23,7 +24,8 @@ std::string read_file(const std::string& path) {
 
 std::string file_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -44,12 +46,12 @@ Scene load_scene(const std::string& path) {
   if (ext == ".obj") {
     load_obj_mesh(builder, path, DMat4(1.0), std::nullopt);
     builder.scene().warnings.add(path + ": no camera in an OBJ file; using the default framing");
-    builder.scene().warnings.add(path + ": no lights in an OBJ file; using the default point light");
+    builder.scene().warnings.add(path +
+                                 ": no lights in an OBJ file; using the default point light");
     builder.add_light(builder.default_light());
     return builder.finish();
   }
-  throw InputError(path + ": unsupported scene format '" + ext +
-                   "' (supported: .json, .obj)");
+  throw InputError(path + ": unsupported scene format '" + ext + "' (supported: .json, .obj)");
 }
 
 }  // namespace whitted

@@ -60,7 +60,8 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   const size_t nn = attrib.normals.size() / 3;
   std::vector<uint32_t> mtl_ids;
   if (!material) {
-    for (const tinyobj::material_t& m : reader.GetMaterials()) mtl_ids.push_back(builder.add_material(from_mtl(m)));
+    for (const tinyobj::material_t& m : reader.GetMaterials())
+      mtl_ids.push_back(builder.add_material(from_mtl(m)));
   }
   const DMat3 nxf = glm::transpose(glm::inverse(DMat3(xf)));
   const bool flip = glm::determinant(DMat3(xf)) < 0;
@@ -101,12 +102,14 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
         auto [it, inserted] = vertex_of.try_emplace(key, static_cast<uint32_t>(positions.size()));
         if (inserted) {
           const size_t v = static_cast<size_t>(idx.vertex_index);
-          positions.push_back(DVec3(xf * glm::dvec4(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
-                                                    attrib.vertices[3 * v + 2], 1.0)));
+          positions.push_back(
+              DVec3(xf * glm::dvec4(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
+                                    attrib.vertices[3 * v + 2], 1.0)));
           DVec3 n(0.0);
           if (idx.normal_index >= 0) {
             const size_t ni = static_cast<size_t>(idx.normal_index);
-            n = nxf * DVec3(attrib.normals[3 * ni], attrib.normals[3 * ni + 1], attrib.normals[3 * ni + 2]);
+            n = nxf * DVec3(attrib.normals[3 * ni], attrib.normals[3 * ni + 1],
+                            attrib.normals[3 * ni + 2]);
           }
           normals.push_back(n);
         }

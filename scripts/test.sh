@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh Debian 12 clone: installs the packages,
+# builds with warnings as errors, runs the tests, then builds and runs them again
+# under AddressSanitizer + UndefinedBehaviorSanitizer, then checks the command-line
+# contract with ../shared/tools/contract-check. .ci/run calls exactly this.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+./scripts/install-deps.sh
+
+echo "== format check (clang-format)"
+git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror
+
+echo "== release build with warnings as errors, and tests"
+cmake --workflow --preset ci
+
+echo "== ASan + UBSan build and tests"
+cmake --workflow --preset asan
+
+if [ -x ../shared/tools/contract-check ]; then
+  echo "== command-line contract"
+  ../shared/tools/contract-check "$PWD/build/ci/whitted"
+else
+  echo "== ../shared/tools/contract-check not found: contract check skipped"
+fi
