@@ -1,7 +1,11 @@
 configure_file(app/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/version.h @ONLY)
 
 add_library(whitted_core STATIC
+  accel/accel_options.cpp
   accel/accelerator.cpp
+  accel/bvh.cpp
+  accel/bvh_build.cpp
+  accel/embree_accel.cpp
   accel/list.cpp
   app/app.cpp
   app/progress.cpp
@@ -11,6 +15,7 @@ add_library(whitted_core STATIC
   geometry/quadric.cpp
   geometry/sphere.cpp
   geometry/triangle.cpp
+  image/heatmap.cpp
   image/image_io.cpp
   render/optics.cpp
   render/plan.cpp

@@ -1,10 +1,14 @@
 #pragma once
 // The closed set of acceleration structures, chosen by name at run time and
 // dispatched once per ray (never per node). Adding one: a new file pair with
-// the four verbs, and its type in `Accelerator` below.
+// the four verbs and a Config, and its type in `Accelerator` below.
 
+#include "accel/accel_options.h"
 #include "accel/accel_stats.h"
+#include "accel/bvh.h"
+#include "accel/embree_accel.h"
 #include "accel/list.h"
+#include "accel/traversal_stats.h"
 #include "scene/geometry.h"
 
 #include <concepts>
@@ -17,25 +21,35 @@ namespace whitted {
 
 template <class A>
 concept AcceleratorType = requires(A a, const A ca, const Geometry& g, std::span<const Aabb> boxes,
-                                   std::span<const Vec3> centres, const Ray& ray, Hit& hit) {
+                                   std::span<const Vec3> centres, const Ray& ray, Hit& hit,
+                                   TraversalStats& stats, const AccelOptions& options) {
   { A::kName } -> std::convertible_to<const char*>;
+  { A::Config::from(options) } -> std::same_as<typename A::Config>;
+  A(A::Config::from(options));
   a.build(g, boxes, centres);
   { ca.intersect(ray, hit) } -> std::same_as<bool>;
   { ca.occluded(ray) } -> std::same_as<bool>;
+  { ca.intersect(ray, hit, stats) } -> std::same_as<bool>;
+  { ca.occluded(ray, stats) } -> std::same_as<bool>;
   { ca.stats() } -> std::same_as<AccelStats>;
 };
 
-using Accelerator = std::variant<ListAccel>;
+using Accelerator = std::variant<ListAccel, Bvh, EmbreeAccel>;
 
 /// Names accepted by `--accel`, in a stable order.
 std::vector<std::string> accelerator_names();
+/// The in-house structures (all but Embree), the ones that must match list exactly.
+bool is_in_house(const std::string& name);
+/// Expands "all" and comma-separated lists; throws InputError for unknown names.
+std::vector<std::string> parse_accelerator_list(const std::string& spec);
 
 /// Builds the named structure over the bounded primitives of `geometry`.
-/// Throws InputError for an unknown name.
-Accelerator build_accelerator(const std::string& name, const Geometry& geometry);
+/// Throws InputError for an unknown name or option.
+Accelerator build_accelerator(const std::string& name, const Geometry& geometry,
+                              const AccelOptions& options = {});
 
 /// The structure plus the unbounded primitives tested beside it: what the
-/// integrator traces against.
+/// integrator traces against. `kCount` selects the counting traversal.
 class SceneIntersector {
  public:
   SceneIntersector(const Geometry& geometry, Accelerator accel)
@@ -49,6 +63,21 @@ class SceneIntersector {
   bool occluded(const Ray& ray) const {
     if (std::visit([&](const auto& a) { return a.occluded(ray); }, accel_)) return true;
     if (!geometry_->has_unbounded()) return false;
+    Hit h{ray.tmax};
+    return geometry_->intersect_unbounded(ray, h);
+  }
+  bool intersect(const Ray& ray, Hit& hit, TraversalStats& stats) const {
+    bool found = std::visit([&](const auto& a) { return a.intersect(ray, hit, stats); }, accel_);
+    if (geometry_->has_unbounded()) {
+      stats.tests += geometry_->primitive_count() - geometry_->bounded_count();
+      found |= geometry_->intersect_unbounded(ray, hit);
+    }
+    return found;
+  }
+  bool occluded(const Ray& ray, TraversalStats& stats) const {
+    if (std::visit([&](const auto& a) { return a.occluded(ray, stats); }, accel_)) return true;
+    if (!geometry_->has_unbounded()) return false;
+    stats.tests += geometry_->primitive_count() - geometry_->bounded_count();
     Hit h{ray.tmax};
     return geometry_->intersect_unbounded(ray, h);
   }

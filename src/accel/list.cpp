@@ -30,4 +30,13 @@ bool ListAccel::occluded(const Ray& ray) const {
   return false;
 }
 
+bool ListAccel::occluded(const Ray& ray, TraversalStats& stats) const {
+  for (uint32_t i = 0; i < count_; ++i) {
+    ++stats.tests;
+    Hit h{ray.tmax};
+    if (geometry_->intersect(i, ray, h)) return true;
+  }
+  return false;
+}
+
 }  // namespace whitted

@@ -2,7 +2,9 @@
 // Brute force: every primitive tested for every ray. The reference every other
 // structure must match exactly.
 
+#include "accel/accel_options.h"
 #include "accel/accel_stats.h"
+#include "accel/traversal_stats.h"
 #include "scene/geometry.h"
 
 #include <span>
@@ -11,7 +13,12 @@ namespace whitted {
 
 class ListAccel {
  public:
-  struct Config {};
+  struct Config {
+    static Config from(const AccelOptions& options) {
+      options.reject_unread(kName);
+      return {};
+    }
+  };
   static constexpr const char* kName = "list";
 
   ListAccel() = default;
@@ -22,6 +29,11 @@ class ListAccel {
   bool intersect(const Ray& ray, Hit& hit) const;
   /// Any hit in (ray.tmin, ray.tmax): stops at the first one (shadow rays).
   bool occluded(const Ray& ray) const;
+  bool intersect(const Ray& ray, Hit& hit, TraversalStats& stats) const {
+    stats.tests += count_;
+    return intersect(ray, hit);
+  }
+  bool occluded(const Ray& ray, TraversalStats& stats) const;
   AccelStats stats() const { return stats_; }
 
  private:

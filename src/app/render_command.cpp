@@ -5,14 +5,27 @@
 #include "app/progress.h"
 #include "app/stats_json.h"
 #include "core/error.h"
+#include "image/heatmap.h"
 #include "image/image_io.h"
 #include "scene/io/load.h"
 #include "scene/limits.h"
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 
 namespace whitted {
+
+namespace {
+
+/// "dir/out.exr" + ".cost.png" -> "dir/out.cost.png".
+std::string sibling(const std::string& output, const std::string& suffix) {
+  std::filesystem::path p(output);
+  return (p.parent_path() / (p.stem().string() + suffix)).string();
+}
+
+}  // namespace
 
 CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   CLI::App* cmd =
@@ -29,7 +42,12 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   cmd->add_option("--min-contribution", a.min_contribution,
                   "Skip secondary rays whose path weight is below this")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--accel", a.accel, "Acceleration structure")->default_val(a.accel);
+  cmd->add_option("--accel", a.accel, "Acceleration structure (list, bvh, embree)")->default_val(a.accel);
+  cmd->add_option("--accel-opt", a.accel_opts, "Structure setting NAME.KEY=VALUE, e.g. bvh.bins=32 (repeatable)");
+  cmd->add_option("--embree-spheres", a.embree_spheres, "Embree spheres: native (its own primitive) or user (ours)")
+      ->check(CLI::IsMember({"native", "user"}));
+  cmd->add_option("--aov", a.aov, "Extra outputs: cost (nodes visited + primitive tests per pixel)");
+  cmd->add_option("--versus", a.versus, "With --aov cost: also write the cost difference against this structure");
   cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--seed", a.seed, "Seed of the sample positions");
@@ -43,9 +61,23 @@ int run_render(const RenderArgs& a) {
   const auto t_start = clock::now();
   if (!is_supported_output(a.output))
     throw InputError("-o " + a.output + ": unsupported output format (expected .exr or .png)");
-  bool known_accel = false;
-  for (const std::string& n : accelerator_names()) known_accel = known_accel || n == a.accel;
-  if (!known_accel) build_accelerator(a.accel, Geometry{});  // throws the listing error
+  parse_accelerator_list(a.accel);  // throws the listing error for an unknown name
+  if (a.accel.find(',') != std::string::npos) throw InputError("--accel: render takes one structure");
+  AccelOptions accel_options;
+  for (const std::string& o : a.accel_opts) accel_options.set(o);
+  if (!a.embree_spheres.empty()) accel_options.set("embree", "spheres", a.embree_spheres);
+  bool cost = false;
+  if (!a.aov.empty()) {
+    std::stringstream ss(a.aov);
+    std::string item;
+    while (std::getline(ss, item, ','))
+      if (item == "cost") cost = true;
+      else throw InputError("--aov: unknown AOV '" + item + "' (expected: cost)");
+  }
+  if (!a.versus.empty()) {
+    if (!cost) throw InputError("--versus: needs --aov cost");
+    parse_accelerator_list(a.versus);
+  }
 
   Scene scene = load_scene(a.scene);
   for (const std::string& w : scene.warnings.messages)
@@ -65,6 +97,8 @@ int run_render(const RenderArgs& a) {
   ProgressBar bar("rendering", !a.quiet);
   RenderOptions options;
   options.accel = a.accel;
+  options.accel_options = accel_options;
+  options.cost = cost;
   options.threads = a.threads;
   options.seed = a.seed;
   options.progress = [&bar](int done, int total) { bar.update(done, total); };
@@ -84,7 +118,25 @@ int run_render(const RenderArgs& a) {
   meta.render_time_s = result.render_s;
   meta.build_time_ms = result.build_s * 1e3;
   meta.rays_traced = result.counters.total();
-  write_image(a.output, result.film, meta);
+  std::vector<NamedChannel> aovs;
+  std::vector<float> versus_cost, cost_diff;
+  if (cost) {
+    write_image(sibling(a.output, ".cost.png"), cost_heatmap(result.cost, scene.image.width, scene.image.height), meta);
+    aovs.push_back({"cost", &result.cost});
+    if (!a.versus.empty()) {
+      RenderOptions other = options;
+      other.accel = a.versus;
+      other.progress = nullptr;
+      versus_cost = render(scene, other).cost;
+      cost_diff.resize(result.cost.size());
+      for (size_t i = 0; i < cost_diff.size(); ++i) cost_diff[i] = result.cost[i] - versus_cost[i];
+      write_image(sibling(a.output, ".cost-vs-" + a.versus + ".png"),
+                  difference_heatmap(cost_diff, scene.image.width, scene.image.height), meta);
+      aovs.push_back({"cost." + a.versus, &versus_cost});
+      aovs.push_back({"cost_diff", &cost_diff});
+    }
+  }
+  write_image(a.output, result.film, meta, aovs);
 
   RenderTimes times{load_s, result.build_s, result.render_s,
                     std::chrono::duration<double>(clock::now() - t_start).count()};

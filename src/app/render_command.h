@@ -5,13 +5,18 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace whitted {
 
 struct RenderArgs {
   std::string scene;
   std::string output;
-  std::string accel = "list";
+  std::string accel = "bvh";
+  std::vector<std::string> accel_opts;  ///< NAME.KEY=VALUE
+  std::string embree_spheres;           ///< native | user (shorthand for embree.spheres)
+  std::string aov;                      ///< comma-separated AOV names (today: cost)
+  std::string versus;                   ///< with --aov cost: the structure to subtract
   std::string stats_path;
   int width = 0, height = 0, spp = 0, max_depth = -1;  ///< 0 / -1: keep the scene's
   double min_contribution = -1.0;

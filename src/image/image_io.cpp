@@ -35,7 +35,8 @@ bool is_supported_output(const std::string& path) {
   return ext == ".exr" || ext == ".png";
 }
 
-void write_image(const std::string& path, const Film& film, const ImageMetadata& meta) {
+void write_image(const std::string& path, const Film& film, const ImageMetadata& meta,
+                 const std::vector<NamedChannel>& extra) {
   const std::string ext = lower_extension(path);
   if (!is_supported_output(path))
     throw OutputError(path + ": unsupported output format '" + ext + "' (expected .exr or .png)");
@@ -45,8 +46,11 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
   auto out = OIIO::ImageOutput::create(ext.substr(1));
   if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
   const bool exr = ext == ".exr";
-  OIIO::ImageSpec spec(film.width, film.height, 3,
+  const int channels = 3 + (exr ? static_cast<int>(extra.size()) : 0);
+  OIIO::ImageSpec spec(film.width, film.height, channels,
                        exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  if (exr)
+    for (size_t e = 0; e < extra.size(); ++e) spec.channelnames[3 + e] = extra[e].name;
   spec.attribute("Software", meta.software);
   spec.attribute("ImageDescription", meta.command_line);
   if (exr) {
@@ -68,7 +72,15 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
 
   bool ok = out->open(tmp.string(), spec);
   if (ok) {
-    if (exr) {
+    if (exr && !extra.empty()) {
+      const size_t n = static_cast<size_t>(film.width) * film.height;
+      std::vector<float> interleaved(n * channels);
+      for (size_t i = 0; i < n; ++i) {
+        for (int c = 0; c < 3; ++c) interleaved[i * channels + c] = film.rgb[i * 3 + c];
+        for (size_t e = 0; e < extra.size(); ++e) interleaved[i * channels + 3 + e] = (*extra[e].values)[i];
+      }
+      ok = out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data());
+    } else if (exr) {
       ok = out->write_image(OIIO::TypeDesc::FLOAT, film.rgb.data());
     } else {
       std::vector<uint8_t> bytes(film.rgb.size());
@@ -94,6 +106,7 @@ ImageData read_image(const std::string& path) {
   img.width = spec.width;
   img.height = spec.height;
   img.channels = spec.nchannels;
+  img.channel_names = spec.channelnames;
   img.pixels.resize(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
     throw InputError(path + ": cannot read image: " + in->geterror());

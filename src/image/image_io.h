@@ -30,13 +30,22 @@ struct ImageMetadata {
 /// True for the extensions write_image understands (.exr, .png).
 bool is_supported_output(const std::string& path);
 
-/// Writes `film` to `path`. Throws OutputError when the file cannot be written.
-void write_image(const std::string& path, const Film& film, const ImageMetadata& meta);
+/// An extra float channel per pixel (an AOV), written into EXR files after R, G, B.
+struct NamedChannel {
+  std::string name;
+  const std::vector<float>* values;  ///< width x height, row-major
+};
+
+/// Writes `film` to `path` (with `extra` channels when it is an EXR). Throws
+/// OutputError when the file cannot be written.
+void write_image(const std::string& path, const Film& film, const ImageMetadata& meta,
+                 const std::vector<NamedChannel>& extra = {});
 
 struct ImageData {
   int width = 0;
   int height = 0;
   int channels = 0;
+  std::vector<std::string> channel_names;
   std::vector<float> pixels;                      ///< as stored (PNG values are sRGB-encoded)
   std::map<std::string, std::string> attributes;  ///< every header attribute, as text
 };

@@ -28,23 +28,11 @@ void set_denormal_modes() {
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 }
 
-}  // namespace
-
-RenderResult render(const Scene& scene, const RenderOptions& options) {
+template <bool kCount>
+void render_tiles(const Scene& scene, const RenderOptions& options, const SceneIntersector& intersector,
+                  RenderResult& result) {
   const int w = scene.image.width, h = scene.image.height;
-  RenderResult result{Film(w, h), {}, make_plan(scene, options.accel), {}, 0.0, 0.0};
-
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  auto t0 = std::chrono::steady_clock::now();
-  SceneIntersector intersector(scene.geometry, Accelerator{});
-  arena.execute([&] {
-    intersector =
-        SceneIntersector(scene.geometry, build_accelerator(result.plan.accel, scene.geometry));
-  });
-  result.build_s = seconds_since(t0);
-  result.accel = intersector.stats();
-
-  const WhittedIntegrator integrator(scene, intersector, result.plan);
+  const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan);
   const PixelSampler sampler(scene.settings.spp, options.seed);
   const int ts = options.tile_size;
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
@@ -52,35 +40,58 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   const float aspect = static_cast<float>(w) / static_cast<float>(h);
   const float inv_spp = 1.f / static_cast<float>(sampler.spp());
   std::vector<RayCounters> tile_counters(static_cast<size_t>(tiles));
+  if (kCount) result.cost.assign(static_cast<size_t>(w) * h, 0.f);
   std::atomic<int> done{0};
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
+    set_denormal_modes();
+    for (int tile = range.begin(); tile != range.end(); ++tile) {
+      RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
+      const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
+      for (int y = y0; y < std::min(y0 + ts, h); ++y) {
+        for (int x = x0; x < std::min(x0 + ts, w); ++x) {
+          const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
+          TraceContext ctx;
+          Color sum(0.f);
+          for (int s = 0; s < sampler.spp(); ++s) {
+            Vec2 off = sampler.sample(pixel, s);
+            Ray ray = scene.camera.generate((x + off.x) / w, (y + off.y) / h, aspect);
+            sum += integrator.trace_camera(ray, ctx);
+          }
+          result.film.set(x, y, sum * inv_spp);
+          counters += ctx.counters;
+          if (kCount) result.cost[pixel] = static_cast<float>(ctx.cost.cost()) * inv_spp;
+        }
+      }
+      int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (options.progress) options.progress(finished, tiles);
+    }
+  });
+  for (const RayCounters& c : tile_counters) result.counters += c;
+}
+
+}  // namespace
+
+RenderResult render(const Scene& scene, const RenderOptions& options) {
+  const int w = scene.image.width, h = scene.image.height;
+  RenderResult result{Film(w, h), {}, {}, make_plan(scene, options.accel), {}, 0.0, 0.0};
+
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  auto t0 = std::chrono::steady_clock::now();
+  SceneIntersector intersector(scene.geometry, Accelerator{});
+  arena.execute([&] {
+    set_denormal_modes();
+    intersector =
+        SceneIntersector(scene.geometry, build_accelerator(result.plan.accel, scene.geometry, options.accel_options));
+  });
+  result.build_s = seconds_since(t0);
+  result.accel = intersector.stats();
 
   t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
-          set_denormal_modes();
-          for (int tile = range.begin(); tile != range.end(); ++tile) {
-            RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
-            const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
-            for (int y = y0; y < std::min(y0 + ts, h); ++y) {
-              for (int x = x0; x < std::min(x0 + ts, w); ++x) {
-                const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
-                Color sum(0.f);
-                for (int s = 0; s < sampler.spp(); ++s) {
-                  Vec2 off = sampler.sample(pixel, s);
-                  Ray ray = scene.camera.generate((x + off.x) / w, (y + off.y) / h, aspect);
-                  sum += integrator.trace_camera(ray, counters);
-                }
-                result.film.set(x, y, sum * inv_spp);
-              }
-            }
-            int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
-            if (options.progress) options.progress(finished, tiles);
-          }
-        });
+    if (options.cost) render_tiles<true>(scene, options, intersector, result);
+    else render_tiles<false>(scene, options, intersector, result);
   });
   result.render_s = seconds_since(t0);
-  for (const RayCounters& c : tile_counters) result.counters += c;
   return result;
 }
 

@@ -2,6 +2,7 @@
 // Renders a scene into a film: tiles in parallel (oneTBB), every pixel a pure
 // function of (scene, options, pixel), so any thread count gives the same bytes.
 
+#include "accel/accel_options.h"
 #include "accel/accel_stats.h"
 #include "render/film.h"
 #include "render/plan.h"
@@ -14,7 +15,11 @@
 namespace whitted {
 
 struct RenderOptions {
-  std::string accel = "list";
+  std::string accel = "bvh";
+  AccelOptions accel_options;
+  /// Also record each pixel's traversal cost (nodes visited + primitive tests
+  /// over all rays of its samples' trees, averaged over samples): the cost image.
+  bool cost = false;
   int threads = 0;  ///< 0: all hardware threads
   uint64_t seed = 0;
   int tile_size = 16;
@@ -24,6 +29,7 @@ struct RenderOptions {
 
 struct RenderResult {
   Film film;
+  std::vector<float> cost;  ///< per pixel, row-major; empty unless options.cost
   RayCounters counters;
   RenderPlan plan;
   AccelStats accel;

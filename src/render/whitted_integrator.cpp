@@ -38,32 +38,35 @@ Color light_arriving(const Light& light, Vec3 p, Vec3& to_light, float& dist) {
 
 }  // namespace
 
-Color WhittedIntegrator::trace_camera(const Ray& ray, RayCounters& counters) const {
-  counters.count(RayKind::kCamera);
+template <bool kCount>
+Color WhittedIntegrator<kCount>::trace_camera(const Ray& ray, TraceContext& ctx) const {
+  ctx.counters.count(RayKind::kCamera);
   Hit hit{ray.tmax};
-  if (!intersector_.intersect(ray, hit)) return scene_.settings.background;
-  ++counters.camera_hits;
-  return shade(ray, hit, 1, Color(1.f), MediumStack{}, counters);
+  if (!intersect(ray, hit, ctx)) return scene_.settings.background;
+  ++ctx.counters.camera_hits;
+  return shade(ray, hit, 1, Color(1.f), MediumStack{}, ctx);
 }
 
-Color WhittedIntegrator::trace(const Ray& ray, int depth, Color weight, const MediumStack& media,
-                               RayCounters& counters) const {
+template <bool kCount>
+Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, const MediumStack& media,
+                               TraceContext& ctx) const {
   Hit hit{ray.tmax};
-  if (!intersector_.intersect(ray, hit)) return scene_.settings.background;
-  return shade(ray, hit, depth, weight, media, counters);
+  if (!intersect(ray, hit, ctx)) return scene_.settings.background;
+  return shade(ray, hit, depth, weight, media, ctx);
 }
 
-Color WhittedIntegrator::transmittance(Vec3 origin, Vec3 dir, float dist,
-                                       RayCounters& counters) const {
-  counters.count(RayKind::kShadow);
+template <bool kCount>
+Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist,
+                                       TraceContext& ctx) const {
+  ctx.counters.count(RayKind::kShadow);
   Ray r{origin, dir, 0.f, dist};
   if (!scene_.settings.transmissive_shadows)
-    return intersector_.occluded(r) ? Color(0.f) : Color(1.f);
+    return occluded(r, ctx) ? Color(0.f) : Color(1.f);
   // Walk through transmissive occluders, attenuating by each one's kt.
   Color T(1.f);
   for (int crossings = 0; crossings < 64; ++crossings) {
     Hit hit{r.tmax};
-    if (!intersector_.intersect(r, hit)) return T;
+    if (!intersect(r, hit, ctx)) return T;
     const SurfaceInfo s = intersector_.geometry().surface(r, hit);
     const Material& m = scene_.materials[s.material];
     if (!m.is_transmissive()) return Color(0.f);
@@ -77,17 +80,19 @@ Color WhittedIntegrator::transmittance(Vec3 origin, Vec3 dir, float dist,
   return Color(0.f);
 }
 
-void WhittedIntegrator::spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight,
-                              const MediumStack& media, RayCounters& counters, Color& out) const {
+template <bool kCount>
+void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight,
+                              const MediumStack& media, TraceContext& ctx, Color& out) const {
   if (!(max_component(k) > 0.f)) return;
   const Color w = weight * k;
   if (max_component(w) < scene_.settings.min_contribution) return;
-  counters.count(kind);
-  out += k * trace(Ray{origin, dir, 0.f, kInfinity}, depth + 1, w, media, counters);
+  ctx.counters.count(kind);
+  out += k * trace(Ray{origin, dir, 0.f, kInfinity}, depth + 1, w, media, ctx);
 }
 
-Color WhittedIntegrator::shade(const Ray& ray, const Hit& hit, int depth, Color weight,
-                               const MediumStack& media, RayCounters& counters) const {
+template <bool kCount>
+Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth, Color weight,
+                               const MediumStack& media, TraceContext& ctx) const {
   const SurfaceInfo s = intersector_.geometry().surface(ray, hit);
   const Material& m = scene_.materials[s.material];
   const Vec3 wo = -glm::normalize(ray.dir);
@@ -110,7 +115,7 @@ Color WhittedIntegrator::shade(const Ray& ray, const Hit& hit, int depth, Color 
       Vec3 o = offset_ray_origin(s.p, s.p_error, n, l);
       float shadow_dist =
           light.type == LightType::kDirectional ? kInfinity : glm::length(light.position - o);
-      Color T = transmittance(o, l, shadow_dist, counters);
+      Color T = transmittance(o, l, shadow_dist, ctx);
       if (!(max_component(T) > 0.f)) continue;
       float spec = 0.f;
       if (max_component(m.specular) > 0.f) {
@@ -152,16 +157,19 @@ Color WhittedIntegrator::shade(const Ray& ray, const Hit& hit, int depth, Color 
     }
     if (max_component(kt) > 0.f) {
       Vec3 o = offset_ray_origin(s.p, s.p_error, n, *t);
-      spawn(o, *t, RayKind::kRefraction, depth, kt, weight, next, counters, c);
+      spawn(o, *t, RayKind::kRefraction, depth, kt, weight, next, ctx, c);
     }
   }
   if (max_component(kr) > 0.f) {
     Vec3 r = reflect(wo, ns);
     if (glm::dot(r, n) <= 0.f) r = reflect(wo, n);  // a shading normal must not send it inside
     Vec3 o = offset_ray_origin(s.p, s.p_error, n, r);
-    spawn(o, r, RayKind::kReflection, depth, kr, weight, media, counters, c);
+    spawn(o, r, RayKind::kReflection, depth, kr, weight, media, ctx, c);
   }
   return c;
 }
+
+template class WhittedIntegrator<false>;
+template class WhittedIntegrator<true>;
 
 }  // namespace whitted

@@ -12,23 +12,40 @@
 
 namespace whitted {
 
+/// What one pixel's rays accumulate: rays by kind, and (when counting) the
+/// traversal cost of every ray of the pixel's tree.
+struct TraceContext {
+  RayCounters counters;
+  TraversalStats cost;
+};
+
+/// kCount selects the counting traversal (the cost image); the plain
+/// instantiation carries no counting code at all.
+template <bool kCount>
 class WhittedIntegrator {
  public:
   WhittedIntegrator(const Scene& scene, const SceneIntersector& intersector, const RenderPlan& plan)
       : scene_(scene), intersector_(intersector), plan_(plan) {}
 
   /// Radiance along a camera ray (depth 1, weight 1, in air).
-  Color trace_camera(const Ray& ray, RayCounters& counters) const;
+  Color trace_camera(const Ray& ray, TraceContext& ctx) const;
 
  private:
-  Color trace(const Ray& ray, int depth, Color weight, const MediumStack& media,
-              RayCounters& counters) const;
+  bool intersect(const Ray& ray, Hit& hit, TraceContext& ctx) const {
+    if constexpr (kCount) return intersector_.intersect(ray, hit, ctx.cost);
+    else return intersector_.intersect(ray, hit);
+  }
+  bool occluded(const Ray& ray, TraceContext& ctx) const {
+    if constexpr (kCount) return intersector_.occluded(ray, ctx.cost);
+    else return intersector_.occluded(ray);
+  }
+  Color trace(const Ray& ray, int depth, Color weight, const MediumStack& media, TraceContext& ctx) const;
   Color shade(const Ray& ray, const Hit& hit, int depth, Color weight, const MediumStack& media,
-              RayCounters& counters) const;
+              TraceContext& ctx) const;
   /// Fraction of the light that reaches `origin` along `dir` within `dist`.
-  Color transmittance(Vec3 origin, Vec3 dir, float dist, RayCounters& counters) const;
+  Color transmittance(Vec3 origin, Vec3 dir, float dist, TraceContext& ctx) const;
   void spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight,
-             const MediumStack& media, RayCounters& counters, Color& out) const;
+             const MediumStack& media, TraceContext& ctx, Color& out) const;
 
   const Scene& scene_;
   const SceneIntersector& intersector_;

@@ -132,6 +132,9 @@ Scene SceneBuilder::finish() {
   c.fov_y_deg = static_cast<float>(cam.fov_y_deg);
   c.ortho_height = static_cast<float>(cam.ortho_height);
 
+  // One spare element of capacity: Embree reads each vertex as 16 bytes, so the
+  // buffer it shares must stay readable 4 bytes past the last vertex.
+  g.positions.reserve(positions_.size() + 1);
   g.positions.resize(positions_.size());
   for (size_t i = 0; i < positions_.size(); ++i) g.positions[i] = Vec3(positions_[i] - origin);
   if (any_normals_) {

@@ -1,0 +1,75 @@
+#pragma once
+// Binary BVH: binned SAH build (parallel with oneTBB), nodes flattened in
+// depth-first order in one array, ordered front-to-back traversal with an
+// explicit stack, any-hit early exit for shadow rays, and the conservative slab
+// test of NUMERICS.md H6.
+
+#include "accel/accel_options.h"
+#include "accel/accel_stats.h"
+#include "accel/traversal_stats.h"
+#include "scene/geometry.h"
+
+#include <span>
+#include <vector>
+
+namespace whitted {
+
+/// 32 bytes: the box, then for a leaf its first primitive and count, for an
+/// interior node the index of its second child (the first is the next node).
+struct BvhNode {
+  Vec3 lo;
+  uint32_t index;
+  Vec3 hi;
+  uint16_t count;  ///< 0 for an interior node
+  uint16_t axis;   ///< split axis (interior)
+
+  bool is_leaf() const { return count != 0; }
+  Aabb box() const { return {lo, hi}; }
+};
+static_assert(sizeof(BvhNode) == 32);
+
+class Bvh {
+ public:
+  struct Config {
+    int bins = 16;                  ///< SAH bins per axis
+    int max_leaf_size = 8;          ///< a node with more primitives is always split
+    float traversal_cost = 1.f;     ///< SAH cost of visiting a node
+    float intersection_cost = 1.f;  ///< SAH cost of one primitive test
+    static Config from(const AccelOptions& options);
+  };
+  static constexpr const char* kName = "bvh";
+
+  Bvh() = default;
+  explicit Bvh(Config config) : config_(config) {}
+
+  /// Builds over the boxes and centres of the bounded primitives (ids = indices).
+  /// Primitives with non-finite boxes are left out: they cannot be hit.
+  void build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres);
+
+  bool intersect(const Ray& ray, Hit& hit) const { return traverse<false, false>(ray, hit, nullptr); }
+  bool occluded(const Ray& ray) const {
+    Hit h{ray.tmax};
+    return traverse<true, false>(ray, h, nullptr);
+  }
+  bool intersect(const Ray& ray, Hit& hit, TraversalStats& stats) const {
+    return traverse<false, true>(ray, hit, &stats);
+  }
+  bool occluded(const Ray& ray, TraversalStats& stats) const {
+    Hit h{ray.tmax};
+    return traverse<true, true>(ray, h, &stats);
+  }
+  AccelStats stats() const { return stats_; }
+  std::span<const BvhNode> nodes() const { return nodes_; }
+
+ private:
+  template <bool kAnyHit, bool kCount>
+  bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
+
+  Config config_;
+  const Geometry* geometry_ = nullptr;
+  std::vector<BvhNode> nodes_;
+  std::vector<uint32_t> prim_ids_;
+  AccelStats stats_;
+};
+
+}  // namespace whitted

@@ -1,0 +1,227 @@
+// Top-down binned SAH build (Wald 2007, "On fast construction of SAH-based
+// bounding volume hierarchies"): large nodes bin their centroids in parallel,
+// subtrees are built as parallel tasks, and the result is flattened depth-first
+// so that a node's first child is the next node. The tree depends only on the
+// input, never on the thread count.
+
+#include "accel/bvh.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <memory>
+#include <stdexcept>
+
+namespace whitted {
+
+namespace {
+
+constexpr int kMaxBins = 256;
+constexpr uint32_t kParallelTaskSize = 4096;   ///< subtrees at least this big become tasks
+constexpr uint32_t kParallelBinSize = 65536;   ///< nodes at least this big bin in parallel
+constexpr int kMedianSplitDepth = 48;          ///< below it, split at the object median: depth stays bounded
+
+struct BuildNode {
+  Aabb box;
+  uint32_t begin = 0, end = 0;
+  int axis = 0;
+  std::unique_ptr<BuildNode> left, right;
+};
+
+struct Bins {
+  std::array<std::array<Aabb, kMaxBins>, 3> box;
+  std::array<std::array<uint32_t, kMaxBins>, 3> count{};
+};
+
+class Builder {
+ public:
+  Builder(const Bvh::Config& c, std::span<const Aabb> boxes, std::span<const Vec3> centres,
+          std::vector<uint32_t>& ids)
+      : cfg_(c), boxes_(boxes), centres_(centres), ids_(ids), bins_(std::min(c.bins, kMaxBins)) {}
+
+  std::unique_ptr<BuildNode> build(uint32_t begin, uint32_t end, int depth) {
+    auto node = std::make_unique<BuildNode>();
+    node->begin = begin;
+    node->end = end;
+    Aabb centre_box;
+    for (uint32_t i = begin; i < end; ++i) {
+      node->box.extend(boxes_[ids_[i]]);
+      centre_box.extend(centres_[ids_[i]]);
+    }
+    const uint32_t n = end - begin;
+    if (n <= 1) return node;
+
+    uint32_t mid = begin;
+    const Vec3 extent = centre_box.extent();
+    const bool all_at_one_point = !(max_component(extent) > 0.f);
+    if (all_at_one_point || depth >= kMedianSplitDepth) {
+      if (n <= static_cast<uint32_t>(cfg_.max_leaf_size)) return node;
+      // No centroid separates them (or the tree is already deep): halve by index.
+      const int axis = all_at_one_point ? 0 : max_dimension(extent);
+      mid = begin + n / 2;
+      if (!all_at_one_point)
+        std::nth_element(ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
+                         [&](uint32_t a, uint32_t b) { return centres_[a][axis] < centres_[b][axis]; });
+      node->axis = axis;
+    } else {
+      Bins bins = bin(begin, end, centre_box);
+      float best_cost = kInfinity;
+      int best_axis = -1, best_split = 0;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!(extent[axis] > 0.f)) continue;
+        // Sweep from the right to get the cost of every split between bins.
+        std::array<float, kMaxBins> right_area{};
+        std::array<uint32_t, kMaxBins> right_count{};
+        Aabb acc;
+        uint32_t cnt = 0;
+        for (int b = bins_ - 1; b > 0; --b) {
+          acc.extend(bins.box[axis][b]);
+          cnt += bins.count[axis][b];
+          right_area[b] = acc.half_area();
+          right_count[b] = cnt;
+        }
+        acc = Aabb{};
+        cnt = 0;
+        for (int b = 0; b < bins_ - 1; ++b) {
+          acc.extend(bins.box[axis][b]);
+          cnt += bins.count[axis][b];
+          if (cnt == 0 || right_count[b + 1] == 0) continue;
+          float cost = acc.half_area() * cnt + right_area[b + 1] * right_count[b + 1];
+          if (cost < best_cost) {
+            best_cost = cost;
+            best_axis = axis;
+            best_split = b + 1;
+          }
+        }
+      }
+      const float area = node->box.half_area();
+      const float split_cost = cfg_.traversal_cost + cfg_.intersection_cost * best_cost / area;
+      const float leaf_cost = cfg_.intersection_cost * n;
+      if (best_axis < 0 || (n <= static_cast<uint32_t>(cfg_.max_leaf_size) && leaf_cost <= split_cost))
+        return node;
+      const float lo = centre_box.lo[best_axis], scale = bins_ / extent[best_axis];
+      auto it = std::partition(ids_.begin() + begin, ids_.begin() + end, [&](uint32_t id) {
+        return bin_index(centres_[id][best_axis], lo, scale) < best_split;
+      });
+      mid = static_cast<uint32_t>(it - ids_.begin());
+      node->axis = best_axis;
+    }
+    if (n >= kParallelTaskSize) {
+      tbb::parallel_invoke([&] { node->left = build(begin, mid, depth + 1); },
+                           [&] { node->right = build(mid, end, depth + 1); });
+    } else {
+      node->left = build(begin, mid, depth + 1);
+      node->right = build(mid, end, depth + 1);
+    }
+    return node;
+  }
+
+ private:
+  int bin_index(float c, float lo, float scale) const {
+    int b = static_cast<int>((c - lo) * scale);
+    return std::clamp(b, 0, bins_ - 1);
+  }
+
+  void bin_range(uint32_t begin, uint32_t end, const Aabb& cb, Bins& out) const {
+    for (uint32_t i = begin; i < end; ++i) {
+      const uint32_t id = ids_[i];
+      for (int axis = 0; axis < 3; ++axis) {
+        const float extent = cb.hi[axis] - cb.lo[axis];
+        if (!(extent > 0.f)) continue;
+        const int b = bin_index(centres_[id][axis], cb.lo[axis], bins_ / extent);
+        out.box[axis][b].extend(boxes_[id]);
+        ++out.count[axis][b];
+      }
+    }
+  }
+
+  Bins bin(uint32_t begin, uint32_t end, const Aabb& cb) const {
+    if (end - begin < kParallelBinSize) {
+      Bins b;
+      bin_range(begin, end, cb, b);
+      return b;
+    }
+    // Box unions and counts are exact, so the reduction order cannot change the result.
+    return tbb::parallel_reduce(
+        tbb::blocked_range<uint32_t>(begin, end, 16384), Bins{},
+        [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
+          bin_range(r.begin(), r.end(), cb, acc);
+          return acc;
+        },
+        [this](Bins a, const Bins& b) {
+          for (int axis = 0; axis < 3; ++axis)
+            for (int k = 0; k < bins_; ++k) {
+              a.box[axis][k].extend(b.box[axis][k]);
+              a.count[axis][k] += b.count[axis][k];
+            }
+          return a;
+        });
+  }
+
+  const Bvh::Config& cfg_;
+  std::span<const Aabb> boxes_;
+  std::span<const Vec3> centres_;
+  std::vector<uint32_t>& ids_;
+  int bins_;
+};
+
+struct Flattener {
+  std::vector<BvhNode>& nodes;
+  AccelStats& stats;
+  const Bvh::Config& cfg;
+  float root_area;
+  double sah = 0.0;
+
+  void flatten(const BuildNode& b, size_t depth) {
+    const size_t me = nodes.size();
+    nodes.push_back({b.box.lo, 0, b.box.hi, 0, static_cast<uint16_t>(b.axis)});
+    stats.max_depth = std::max(stats.max_depth, depth);
+    const double rel_area = root_area > 0 ? b.box.half_area() / root_area : 1.0;
+    if (!b.left) {
+      const uint32_t count = b.end - b.begin;
+      if (count > 0xFFFF) throw std::logic_error("Bvh::build: leaf of " + std::to_string(count) + " primitives");
+      nodes[me].index = b.begin;
+      nodes[me].count = static_cast<uint16_t>(count);
+      ++stats.leaves;
+      sah += rel_area * cfg.intersection_cost * count;
+      return;
+    }
+    sah += rel_area * cfg.traversal_cost;
+    flatten(*b.left, depth + 1);
+    nodes[me].index = static_cast<uint32_t>(nodes.size());
+    flatten(*b.right, depth + 1);
+  }
+};
+
+}  // namespace
+
+void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres) {
+  const auto t0 = std::chrono::steady_clock::now();
+  geometry_ = &geometry;
+  nodes_.clear();
+  prim_ids_.clear();
+  stats_ = {};
+  stats_.name = kName;
+  for (uint32_t i = 0; i < boxes.size(); ++i)
+    if (boxes[i].finite() && !boxes[i].empty()) prim_ids_.push_back(i);
+  stats_.primitives = boxes.size();
+  if (!prim_ids_.empty()) {
+    Builder builder(config_, boxes, centres, prim_ids_);
+    std::unique_ptr<BuildNode> root = builder.build(0, static_cast<uint32_t>(prim_ids_.size()), 0);
+    nodes_.reserve(2 * prim_ids_.size());
+    Flattener f{nodes_, stats_, config_, root->box.half_area()};
+    f.flatten(*root, 1);
+    stats_.sah_cost = f.sah;
+    nodes_.shrink_to_fit();
+  }
+  stats_.nodes = nodes_.size();
+  stats_.avg_leaf_size = stats_.leaves ? double(prim_ids_.size()) / double(stats_.leaves) : 0.0;
+  stats_.bytes = nodes_.size() * sizeof(BvhNode) + prim_ids_.size() * sizeof(uint32_t);
+  stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace whitted
