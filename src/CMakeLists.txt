@@ -8,6 +8,8 @@ add_library(whitted_core STATIC
   accel/embree_accel.cpp
   accel/list.cpp
   app/app.cpp
+  app/bench_command.cpp
+  app/check_command.cpp
   app/progress.cpp
   app/render_command.cpp
   app/stats_json.cpp
@@ -17,6 +19,9 @@ add_library(whitted_core STATIC
   geometry/triangle.cpp
   image/heatmap.cpp
   image/image_io.cpp
+  lab/bench.cpp
+  lab/cross_check.cpp
+  lab/ray_sets.cpp
   render/optics.cpp
   render/plan.cpp
   render/renderer.cpp

@@ -2,7 +2,10 @@ find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
 add_executable(whitted_tests
+  accel/bvh_test.cpp
+  accel/conformance_test.cpp
   accel/list_test.cpp
+  app/lab_commands_test.cpp
   app/app_test.cpp
   core/aabb_test.cpp
   geometry/quadric_test.cpp

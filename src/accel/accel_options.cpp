@@ -7,7 +7,8 @@ namespace whitted {
 
 void AccelOptions::set(const std::string& entry) {
   const size_t dot = entry.find('.'), eq = entry.find('=');
-  if (dot == std::string::npos || eq == std::string::npos || dot == 0 || eq < dot + 2 || eq + 1 >= entry.size())
+  if (dot == std::string::npos || eq == std::string::npos || dot == 0 || eq < dot + 2 ||
+      eq + 1 >= entry.size())
     throw InputError("--accel-opt " + entry + ": expected NAME.KEY=VALUE, e.g. bvh.bins=32");
   values_[entry.substr(0, eq)] = entry.substr(eq + 1);
 }
@@ -19,7 +20,8 @@ const std::string* AccelOptions::find(const std::string& accel, const std::strin
   return &it->second;
 }
 
-int AccelOptions::get_int(const std::string& accel, const std::string& key, int fallback, int lo, int hi) const {
+int AccelOptions::get_int(const std::string& accel, const std::string& key, int fallback, int lo,
+                          int hi) const {
   const std::string* v = find(accel, key);
   if (!v) return fallback;
   int out = 0;
@@ -30,8 +32,8 @@ int AccelOptions::get_int(const std::string& accel, const std::string& key, int 
   return out;
 }
 
-double AccelOptions::get_double(const std::string& accel, const std::string& key, double fallback, double lo,
-                                double hi) const {
+double AccelOptions::get_double(const std::string& accel, const std::string& key, double fallback,
+                                double lo, double hi) const {
   const std::string* v = find(accel, key);
   if (!v) return fallback;
   char* end = nullptr;
@@ -43,7 +45,8 @@ double AccelOptions::get_double(const std::string& accel, const std::string& key
 }
 
 std::string AccelOptions::get_choice(const std::string& accel, const std::string& key,
-                                     const std::string& fallback, std::initializer_list<const char*> choices) const {
+                                     const std::string& fallback,
+                                     std::initializer_list<const char*> choices) const {
   const std::string* v = find(accel, key);
   if (!v) return fallback;
   std::string list;
@@ -69,7 +72,8 @@ void AccelOptions::reject_unread(const std::string& accel) const {
 void AccelOptions::reject_unknown_structures(const std::set<std::string>& known) const {
   for (const auto& [k, v] : values_)
     if (!known.count(k.substr(0, k.find('.'))))
-      throw InputError("--accel-opt " + k + "=" + v + ": unknown structure '" + k.substr(0, k.find('.')) + "'");
+      throw InputError("--accel-opt " + k + "=" + v + ": unknown structure '" +
+                       k.substr(0, k.find('.')) + "'");
 }
 
 }  // namespace whitted

@@ -22,7 +22,8 @@ class AccelOptions {
   int get_int(const std::string& accel, const std::string& key, int fallback, int lo, int hi) const;
   double get_double(const std::string& accel, const std::string& key, double fallback, double lo,
                     double hi) const;
-  std::string get_choice(const std::string& accel, const std::string& key, const std::string& fallback,
+  std::string get_choice(const std::string& accel, const std::string& key,
+                         const std::string& fallback,
                          std::initializer_list<const char*> choices) const;
   bool get_bool(const std::string& accel, const std::string& key, bool fallback) const;
 

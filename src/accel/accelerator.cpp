@@ -25,8 +25,9 @@ bool try_build(const std::string& name, const Geometry& g, std::span<const Aabb>
 }
 
 template <class... Ts>
-bool build_any(std::variant<Ts...>*, const std::string& name, const Geometry& g, std::span<const Aabb> boxes,
-               std::span<const Vec3> centres, const AccelOptions& options, Accelerator& out) {
+bool build_any(std::variant<Ts...>*, const std::string& name, const Geometry& g,
+               std::span<const Aabb> boxes, std::span<const Vec3> centres,
+               const AccelOptions& options, Accelerator& out) {
   return (try_build<Ts>(name, g, boxes, centres, options, out) || ...);
 }
 
@@ -38,9 +39,13 @@ std::string name_list() {
 
 }  // namespace
 
-std::vector<std::string> accelerator_names() { return names_of(static_cast<Accelerator*>(nullptr)); }
+std::vector<std::string> accelerator_names() {
+  return names_of(static_cast<Accelerator*>(nullptr));
+}
 
-bool is_in_house(const std::string& name) { return name != EmbreeAccel::kName; }
+bool is_in_house(const std::string& name) {
+  return name != EmbreeAccel::kName;
+}
 
 std::vector<std::string> parse_accelerator_list(const std::string& spec) {
   if (spec == "all") return accelerator_names();
@@ -50,14 +55,16 @@ std::vector<std::string> parse_accelerator_list(const std::string& spec) {
   const std::vector<std::string> known = accelerator_names();
   while (std::getline(ss, item, ',')) {
     if (std::find(known.begin(), known.end(), item) == known.end())
-      throw InputError("--accel: unknown accelerator '" + item + "' (expected all or a list of: " + name_list() + ")");
+      throw InputError("--accel: unknown accelerator '" + item +
+                       "' (expected all or a list of: " + name_list() + ")");
     if (std::find(out.begin(), out.end(), item) == out.end()) out.push_back(item);
   }
   if (out.empty()) throw InputError("--accel: empty accelerator list");
   return out;
 }
 
-Accelerator build_accelerator(const std::string& name, const Geometry& geometry, const AccelOptions& options) {
+Accelerator build_accelerator(const std::string& name, const Geometry& geometry,
+                              const AccelOptions& options) {
   const std::vector<std::string> known = accelerator_names();
   options.reject_unknown_structures(std::set<std::string>(known.begin(), known.end()));
   std::vector<Aabb> boxes;
@@ -65,7 +72,8 @@ Accelerator build_accelerator(const std::string& name, const Geometry& geometry,
   geometry.bounds(boxes, centres);
   Accelerator out;
   if (!build_any(static_cast<Accelerator*>(nullptr), name, geometry, boxes, centres, options, out))
-    throw InputError("--accel: unknown accelerator '" + name + "' (expected one of: " + name_list() + ")");
+    throw InputError("--accel: unknown accelerator '" + name +
+                     "' (expected one of: " + name_list() + ")");
   return out;
 }
 

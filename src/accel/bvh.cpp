@@ -6,7 +6,8 @@ Bvh::Config Bvh::Config::from(const AccelOptions& o) {
   Config c;
   c.bins = o.get_int(kName, "bins", c.bins, 2, 256);
   c.max_leaf_size = o.get_int(kName, "max_leaf_size", c.max_leaf_size, 1, 255);
-  c.traversal_cost = static_cast<float>(o.get_double(kName, "traversal_cost", c.traversal_cost, 0.0, 1e6));
+  c.traversal_cost =
+      static_cast<float>(o.get_double(kName, "traversal_cost", c.traversal_cost, 0.0, 1e6));
   c.intersection_cost =
       static_cast<float>(o.get_double(kName, "intersection_cost", c.intersection_cost, 1e-6, 1e6));
   o.reject_unread(kName);

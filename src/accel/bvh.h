@@ -46,7 +46,9 @@ class Bvh {
   /// Primitives with non-finite boxes are left out: they cannot be hit.
   void build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres);
 
-  bool intersect(const Ray& ray, Hit& hit) const { return traverse<false, false>(ray, hit, nullptr); }
+  bool intersect(const Ray& ray, Hit& hit) const {
+    return traverse<false, false>(ray, hit, nullptr);
+  }
   bool occluded(const Ray& ray) const {
     Hit h{ray.tmax};
     return traverse<true, false>(ray, h, nullptr);

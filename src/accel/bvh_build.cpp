@@ -21,9 +21,10 @@ namespace whitted {
 namespace {
 
 constexpr int kMaxBins = 256;
-constexpr uint32_t kParallelTaskSize = 4096;   ///< subtrees at least this big become tasks
-constexpr uint32_t kParallelBinSize = 65536;   ///< nodes at least this big bin in parallel
-constexpr int kMedianSplitDepth = 48;          ///< below it, split at the object median: depth stays bounded
+constexpr uint32_t kParallelTaskSize = 4096;  ///< subtrees at least this big become tasks
+constexpr uint32_t kParallelBinSize = 65536;  ///< nodes at least this big bin in parallel
+constexpr int kMedianSplitDepth =
+    48;  ///< below it, split at the object median: depth stays bounded
 
 struct BuildNode {
   Aabb box;
@@ -64,8 +65,9 @@ class Builder {
       const int axis = all_at_one_point ? 0 : max_dimension(extent);
       mid = begin + n / 2;
       if (!all_at_one_point)
-        std::nth_element(ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
-                         [&](uint32_t a, uint32_t b) { return centres_[a][axis] < centres_[b][axis]; });
+        std::nth_element(
+            ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
+            [&](uint32_t a, uint32_t b) { return centres_[a][axis] < centres_[b][axis]; });
       node->axis = axis;
     } else {
       Bins bins = bin(begin, end, centre_box);
@@ -101,7 +103,8 @@ class Builder {
       const float area = node->box.half_area();
       const float split_cost = cfg_.traversal_cost + cfg_.intersection_cost * best_cost / area;
       const float leaf_cost = cfg_.intersection_cost * n;
-      if (best_axis < 0 || (n <= static_cast<uint32_t>(cfg_.max_leaf_size) && leaf_cost <= split_cost))
+      if (best_axis < 0 ||
+          (n <= static_cast<uint32_t>(cfg_.max_leaf_size) && leaf_cost <= split_cost))
         return node;
       const float lo = centre_box.lo[best_axis], scale = bins_ / extent[best_axis];
       auto it = std::partition(ids_.begin() + begin, ids_.begin() + end, [&](uint32_t id) {
@@ -183,7 +186,8 @@ struct Flattener {
     const double rel_area = root_area > 0 ? b.box.half_area() / root_area : 1.0;
     if (!b.left) {
       const uint32_t count = b.end - b.begin;
-      if (count > 0xFFFF) throw std::logic_error("Bvh::build: leaf of " + std::to_string(count) + " primitives");
+      if (count > 0xFFFF)
+        throw std::logic_error("Bvh::build: leaf of " + std::to_string(count) + " primitives");
       nodes[me].index = b.begin;
       nodes[me].count = static_cast<uint16_t>(count);
       ++stats.leaves;
@@ -199,7 +203,8 @@ struct Flattener {
 
 }  // namespace
 
-void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres) {
+void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes,
+                std::span<const Vec3> centres) {
   const auto t0 = std::chrono::steady_clock::now();
   geometry_ = &geometry;
   nodes_.clear();
@@ -221,7 +226,8 @@ void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes, std::span
   stats_.nodes = nodes_.size();
   stats_.avg_leaf_size = stats_.leaves ? double(prim_ids_.size()) / double(stats_.leaves) : 0.0;
   stats_.bytes = nodes_.size() * sizeof(BvhNode) + prim_ids_.size() * sizeof(uint32_t);
-  stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  stats_.build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace whitted

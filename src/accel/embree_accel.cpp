@@ -23,7 +23,9 @@ bool track_memory(void*, ssize_t bytes, bool) {
 
 void check(RTCDevice device, const char* what) {
   RTCError e = rtcGetDeviceError(device);
-  if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what + " failed (error " + std::to_string(e) + ")");
+  if (e != RTC_ERROR_NONE)
+    throw std::runtime_error(std::string("Embree: ") + what + " failed (error " +
+                             std::to_string(e) + ")");
 }
 
 Ray to_ray(const RTCRay& r) {
@@ -63,9 +65,12 @@ void user_occluded(const RTCOccludedFunctionNArguments* args) {
 
 RTCBuildQuality quality_of(EmbreeAccel::Config::Quality q) {
   switch (q) {
-    case EmbreeAccel::Config::Quality::kLow: return RTC_BUILD_QUALITY_LOW;
-    case EmbreeAccel::Config::Quality::kMedium: return RTC_BUILD_QUALITY_MEDIUM;
-    case EmbreeAccel::Config::Quality::kHigh: return RTC_BUILD_QUALITY_HIGH;
+    case EmbreeAccel::Config::Quality::kLow:
+      return RTC_BUILD_QUALITY_LOW;
+    case EmbreeAccel::Config::Quality::kMedium:
+      return RTC_BUILD_QUALITY_MEDIUM;
+    case EmbreeAccel::Config::Quality::kHigh:
+      return RTC_BUILD_QUALITY_HIGH;
   }
   return RTC_BUILD_QUALITY_MEDIUM;
 }
@@ -74,15 +79,20 @@ RTCBuildQuality quality_of(EmbreeAccel::Config::Quality q) {
 
 EmbreeAccel::Config EmbreeAccel::Config::from(const AccelOptions& o) {
   Config c;
-  c.spheres = o.get_choice(kName, "spheres", "native", {"native", "user"}) == "user" ? Spheres::kUser : Spheres::kNative;
+  c.spheres = o.get_choice(kName, "spheres", "native", {"native", "user"}) == "user"
+                  ? Spheres::kUser
+                  : Spheres::kNative;
   const std::string q = o.get_choice(kName, "quality", "high", {"low", "medium", "high"});
   c.quality = q == "low" ? Quality::kLow : q == "medium" ? Quality::kMedium : Quality::kHigh;
   c.robust = o.get_bool(kName, "robust", false);
+  c.self_epsilon = o.get_double(kName, "self_epsilon", c.self_epsilon, 0.0, 1e-2);
   o.reject_unread(kName);
   return c;
 }
 
-EmbreeAccel::EmbreeAccel(EmbreeAccel&& o) noexcept { *this = std::move(o); }
+EmbreeAccel::EmbreeAccel(EmbreeAccel&& o) noexcept {
+  *this = std::move(o);
+}
 
 EmbreeAccel& EmbreeAccel::operator=(EmbreeAccel&& o) noexcept {
   if (this == &o) return *this;
@@ -98,7 +108,9 @@ EmbreeAccel& EmbreeAccel::operator=(EmbreeAccel&& o) noexcept {
   return *this;
 }
 
-EmbreeAccel::~EmbreeAccel() { release(); }
+EmbreeAccel::~EmbreeAccel() {
+  release();
+}
 
 void EmbreeAccel::release() {
   if (scene_) rtcReleaseScene(scene_);
@@ -107,7 +119,8 @@ void EmbreeAccel::release() {
   device_ = nullptr;
 }
 
-void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes, std::span<const Vec3> centres) {
+void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes,
+                        std::span<const Vec3> centres) {
   (void)centres;
   const auto t0 = std::chrono::steady_clock::now();
   release();
@@ -130,10 +143,10 @@ void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes, std::spa
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     // The scene's own buffers; SceneBuilder keeps one spare element of capacity
     // behind the positions because Embree reads each vertex as 16 bytes.
-    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.positions.data(), 0,
-                               sizeof(Vec3), g.positions.size());
-    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g.tri_indices.data(), 0,
-                               sizeof(glm::uvec3), g.tri_indices.size());
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                               g.positions.data(), 0, sizeof(Vec3), g.positions.size());
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                               g.tri_indices.data(), 0, sizeof(glm::uvec3), g.tri_indices.size());
     rtcSetGeometryBuildQuality(geom, quality);
     rtcCommitGeometry(geom);
     rtcAttachGeometryByID(scene_, geom, kTriangleGeom);
@@ -167,8 +180,8 @@ void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes, std::spa
         sphere_buffer_[4 * i + 3] = g.sphere_radius[i];
       }
       RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, sphere_buffer_.data(), 0,
-                                 4 * sizeof(float), spheres);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                 sphere_buffer_.data(), 0, 4 * sizeof(float), spheres);
       rtcSetGeometryBuildQuality(geom, quality);
       rtcCommitGeometry(geom);
       rtcAttachGeometryByID(scene_, geom, kSphereGeom);
@@ -180,7 +193,14 @@ void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes, std::spa
   rtcCommitScene(scene_);
   check(device_, "rtcCommitScene");
   stats_.bytes = static_cast<size_t>(std::max<int64_t>(0, g_device_bytes.load() - bytes_before));
-  stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  stats_.build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+float EmbreeAccel::start(const Ray& ray) const {
+  if (config_.self_epsilon <= 0) return ray.tmin;
+  const float reach = static_cast<float>(config_.self_epsilon) * max_component(abs(ray.org));
+  return std::max(ray.tmin, reach / glm::length(ray.dir));
 }
 
 bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {
@@ -188,7 +208,8 @@ bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
-  rh.ray = {ray.org.x, ray.org.y, ray.org.z, ray.tmin, ray.dir.x, ray.dir.y, ray.dir.z, 0.f, hit.t, ~0u, 0u, 0u};
+  rh.ray = {ray.org.x, ray.org.y, ray.org.z, start(ray), ray.dir.x, ray.dir.y,
+            ray.dir.z, 0.f,       hit.t,     ~0u,        0u,        0u};
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &ctx, &rh);
@@ -204,7 +225,8 @@ bool EmbreeAccel::occluded(const Ray& ray) const {
   if (!scene_) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRay r{ray.org.x, ray.org.y, ray.org.z, ray.tmin, ray.dir.x, ray.dir.y, ray.dir.z, 0.f, ray.tmax, ~0u, 0u, 0u};
+  RTCRay r{ray.org.x, ray.org.y, ray.org.z, start(ray), ray.dir.x, ray.dir.y,
+           ray.dir.z, 0.f,       ray.tmax,  ~0u,        0u,        0u};
   rtcOccluded1(scene_, &ctx, &r);
   return r.tfar == -kInfinity;
 }

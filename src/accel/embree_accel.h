@@ -26,6 +26,11 @@ class EmbreeAccel {
     Spheres spheres = Spheres::kNative;  ///< embree.spheres=native|user
     Quality quality = Quality::kHigh;    ///< embree.quality=low|medium|high (BENCH_RAYS.md: high)
     bool robust = false;                 ///< embree.robust=true: RTC_SCENE_FLAG_ROBUST
+    /// embree.self_epsilon: Embree has no self-intersection avoidance and reports
+    /// hits at t ~ 1e-7 |p| on the surface a ray leaves even from our error-bounded
+    /// origins, so rays start this far along, relative to the origin's largest
+    /// coordinate (the coordinates are rebased to the camera). 0 turns it off.
+    double self_epsilon = 0x1p-18;
     static Config from(const AccelOptions& options);
   };
   static constexpr const char* kName = "embree";
@@ -43,6 +48,9 @@ class EmbreeAccel {
   bool intersect(const Ray& ray, Hit& hit, TraversalStats&) const { return intersect(ray, hit); }
   bool occluded(const Ray& ray, TraversalStats&) const { return occluded(ray); }
   AccelStats stats() const { return stats_; }
+
+  /// The tnear Embree is given for `ray` (see Config::self_epsilon).
+  float start(const Ray& ray) const;
 
   /// What our callbacks need, at a stable address however the accelerator moves.
   struct UserData {

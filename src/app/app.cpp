@@ -1,5 +1,6 @@
 #include "app/app.h"
 
+#include "app/lab_commands.h"
 #include "app/render_command.h"
 #include "app/version.h"
 #include "core/error.h"
@@ -26,6 +27,10 @@ int run_app(int argc, const char* const* argv) {
   RenderArgs render_args;
   for (int i = 0; i < argc; ++i) render_args.command_line += (i ? " " : "") + std::string(argv[i]);
   CLI::App* render_cmd = add_render_command(app, render_args);
+  CheckArgs check_args;
+  CLI::App* check_cmd = add_check_command(app, check_args);
+  BenchArgs bench_args;
+  CLI::App* bench_cmd = add_bench_command(app, bench_args);
 
   try {
     app.parse(argc, argv);
@@ -43,6 +48,8 @@ int run_app(int argc, const char* const* argv) {
 
   try {
     if (render_cmd->parsed()) return run_render(render_args);
+    if (check_cmd->parsed()) return run_check(check_args);
+    if (bench_cmd->parsed()) return run_bench(bench_args);
   } catch (const InputError& e) {
     std::fprintf(stderr, "whitted: %s\n", e.what());
     return kExitBadInput;

@@ -42,12 +42,17 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   cmd->add_option("--min-contribution", a.min_contribution,
                   "Skip secondary rays whose path weight is below this")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--accel", a.accel, "Acceleration structure (list, bvh, embree)")->default_val(a.accel);
-  cmd->add_option("--accel-opt", a.accel_opts, "Structure setting NAME.KEY=VALUE, e.g. bvh.bins=32 (repeatable)");
-  cmd->add_option("--embree-spheres", a.embree_spheres, "Embree spheres: native (its own primitive) or user (ours)")
+  cmd->add_option("--accel", a.accel, "Acceleration structure (list, bvh, embree)")
+      ->default_val(a.accel);
+  cmd->add_option("--accel-opt", a.accel_opts,
+                  "Structure setting NAME.KEY=VALUE, e.g. bvh.bins=32 (repeatable)");
+  cmd->add_option("--embree-spheres", a.embree_spheres,
+                  "Embree spheres: native (its own primitive) or user (ours)")
       ->check(CLI::IsMember({"native", "user"}));
-  cmd->add_option("--aov", a.aov, "Extra outputs: cost (nodes visited + primitive tests per pixel)");
-  cmd->add_option("--versus", a.versus, "With --aov cost: also write the cost difference against this structure");
+  cmd->add_option("--aov", a.aov,
+                  "Extra outputs: cost (nodes visited + primitive tests per pixel)");
+  cmd->add_option("--versus", a.versus,
+                  "With --aov cost: also write the cost difference against this structure");
   cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--seed", a.seed, "Seed of the sample positions");
@@ -62,7 +67,8 @@ int run_render(const RenderArgs& a) {
   if (!is_supported_output(a.output))
     throw InputError("-o " + a.output + ": unsupported output format (expected .exr or .png)");
   parse_accelerator_list(a.accel);  // throws the listing error for an unknown name
-  if (a.accel.find(',') != std::string::npos) throw InputError("--accel: render takes one structure");
+  if (a.accel.find(',') != std::string::npos)
+    throw InputError("--accel: render takes one structure");
   AccelOptions accel_options;
   for (const std::string& o : a.accel_opts) accel_options.set(o);
   if (!a.embree_spheres.empty()) accel_options.set("embree", "spheres", a.embree_spheres);
@@ -71,8 +77,10 @@ int run_render(const RenderArgs& a) {
     std::stringstream ss(a.aov);
     std::string item;
     while (std::getline(ss, item, ','))
-      if (item == "cost") cost = true;
-      else throw InputError("--aov: unknown AOV '" + item + "' (expected: cost)");
+      if (item == "cost")
+        cost = true;
+      else
+        throw InputError("--aov: unknown AOV '" + item + "' (expected: cost)");
   }
   if (!a.versus.empty()) {
     if (!cost) throw InputError("--versus: needs --aov cost");
@@ -121,7 +129,8 @@ int run_render(const RenderArgs& a) {
   std::vector<NamedChannel> aovs;
   std::vector<float> versus_cost, cost_diff;
   if (cost) {
-    write_image(sibling(a.output, ".cost.png"), cost_heatmap(result.cost, scene.image.width, scene.image.height), meta);
+    write_image(sibling(a.output, ".cost.png"),
+                cost_heatmap(result.cost, scene.image.width, scene.image.height), meta);
     aovs.push_back({"cost", &result.cost});
     if (!a.versus.empty()) {
       RenderOptions other = options;

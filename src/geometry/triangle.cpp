@@ -55,19 +55,25 @@ bool intersect_triangle(const Ray& ray, Vec3 p0, Vec3 p1, Vec3 p2, float tmax, T
   float t = static_cast<float>(t_scaled * inv_det);
   if (!(t < tmax)) return false;
 
-  // pbrt-v4's bound on the error of t: reject hits that might lie behind the origin.
-  float max_zt = max_component(abs(Vec3(p0t.z, p1t.z, p2t.z)));
-  float delta_z = gamma(3) * max_zt;
-  float max_xt = max_component(abs(Vec3(p0t.x, p1t.x, p2t.x)));
-  float max_yt = max_component(abs(Vec3(p0t.y, p1t.y, p2t.y)));
-  float delta_x = gamma(5) * (max_xt + max_zt);
-  float delta_y = gamma(5) * (max_yt + max_zt);
-  float delta_e = 2 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-  float max_e =
-      static_cast<float>(std::fmax(std::fabs(e0), std::fmax(std::fabs(e1), std::fabs(e2))));
-  float delta_t = 3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) *
-                  static_cast<float>(std::fabs(inv_det));
-  if (t <= delta_t) return false;
+  // Reject hits that might lie behind the origin. t is a convex combination of
+  // the vertices' sheared z (the barycentrics are non-negative), so when every z
+  // exceeds its own rounding error t is certainly positive. Otherwise apply
+  // pbrt-v4's bound on the error of t, with the shear's actual |s| in place of
+  // its bound 1 (the same derivation, tighter for near-axis rays).
+  const float max_zt = max_component(abs(Vec3(p0t.z, p1t.z, p2t.z)));
+  const float delta_z = gamma(3) * max_zt;
+  if (!(std::fmin(p0t.z, std::fmin(p1t.z, p2t.z)) > delta_z)) {
+    const float max_xt = max_component(abs(Vec3(p0t.x, p1t.x, p2t.x)));
+    const float max_yt = max_component(abs(Vec3(p0t.y, p1t.y, p2t.y)));
+    const float delta_x = gamma(5) * (max_xt + std::fabs(sx) * max_zt);
+    const float delta_y = gamma(5) * (max_yt + std::fabs(sy) * max_zt);
+    const float delta_e = 2 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    const float max_e =
+        static_cast<float>(std::fmax(std::fabs(e0), std::fmax(std::fabs(e1), std::fabs(e2))));
+    const float delta_t = 3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) *
+                          static_cast<float>(std::fabs(inv_det));
+    if (t <= delta_t) return false;
+  }
 
   out.t = t;
   out.b0 = static_cast<float>(e0 * inv_det);

@@ -13,10 +13,12 @@ namespace {
 
 using Stops = std::array<Color, 5>;
 // Control points in sRGB, evenly spaced (a magma-like ramp and a blue-white-red one).
-constexpr Stops kSequential{Color(0.0f, 0.0f, 0.02f), Color(0.32f, 0.07f, 0.47f), Color(0.72f, 0.21f, 0.47f),
-                            Color(0.98f, 0.55f, 0.25f), Color(0.99f, 0.99f, 0.75f)};
-constexpr Stops kDiverging{Color(0.02f, 0.19f, 0.38f), Color(0.40f, 0.66f, 0.81f), Color(0.97f, 0.97f, 0.97f),
-                           Color(0.84f, 0.38f, 0.30f), Color(0.40f, 0.0f, 0.05f)};
+constexpr Stops kSequential{Color(0.0f, 0.0f, 0.02f), Color(0.32f, 0.07f, 0.47f),
+                            Color(0.72f, 0.21f, 0.47f), Color(0.98f, 0.55f, 0.25f),
+                            Color(0.99f, 0.99f, 0.75f)};
+constexpr Stops kDiverging{Color(0.02f, 0.19f, 0.38f), Color(0.40f, 0.66f, 0.81f),
+                           Color(0.97f, 0.97f, 0.97f), Color(0.84f, 0.38f, 0.30f),
+                           Color(0.40f, 0.0f, 0.05f)};
 
 Color lookup(const Stops& stops, float x) {
   x = std::clamp(x, 0.f, 1.f) * (stops.size() - 1);
@@ -52,9 +54,12 @@ void draw_text(Film& film, int x0, int y0, int scale, const std::string& text, C
 
 std::string label(float v) {
   char buf[32];
-  if (std::fabs(v) >= 1e5f) std::snprintf(buf, sizeof buf, "%.2e", v);
-  else if (std::fabs(v) >= 100.f || v == std::round(v)) std::snprintf(buf, sizeof buf, "%.0f", v);
-  else std::snprintf(buf, sizeof buf, "%.2f", v);
+  if (std::fabs(v) >= 1e5f)
+    std::snprintf(buf, sizeof buf, "%.2e", v);
+  else if (std::fabs(v) >= 100.f || v == std::round(v))
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f", v);
   return buf;
 }
 
@@ -79,7 +84,8 @@ Film make(const std::vector<float>& values, int w, int h, const Stops& stops, fl
     }
   const std::string left = label(lo), right = label(hi);
   draw_text(film, 2, bar_y - 6 * scale - 1, scale, left, Color(1.f));
-  draw_text(film, w - 2 - static_cast<int>(right.size()) * 4 * scale, bar_y - 6 * scale - 1, scale, right, Color(1.f));
+  draw_text(film, w - 2 - static_cast<int>(right.size()) * 4 * scale, bar_y - 6 * scale - 1, scale,
+            right, Color(1.f));
   return film;
 }
 

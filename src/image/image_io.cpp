@@ -77,7 +77,8 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
       std::vector<float> interleaved(n * channels);
       for (size_t i = 0; i < n; ++i) {
         for (int c = 0; c < 3; ++c) interleaved[i * channels + c] = film.rgb[i * 3 + c];
-        for (size_t e = 0; e < extra.size(); ++e) interleaved[i * channels + 3 + e] = (*extra[e].values)[i];
+        for (size_t e = 0; e < extra.size(); ++e)
+          interleaved[i * channels + 3 + e] = (*extra[e].values)[i];
       }
       ok = out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data());
     } else if (exr) {

@@ -29,8 +29,8 @@ void set_denormal_modes() {
 }
 
 template <bool kCount>
-void render_tiles(const Scene& scene, const RenderOptions& options, const SceneIntersector& intersector,
-                  RenderResult& result) {
+void render_tiles(const Scene& scene, const RenderOptions& options,
+                  const SceneIntersector& intersector, RenderResult& result) {
   const int w = scene.image.width, h = scene.image.height;
   const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan);
   const PixelSampler sampler(scene.settings.spp, options.seed);
@@ -42,30 +42,31 @@ void render_tiles(const Scene& scene, const RenderOptions& options, const SceneI
   std::vector<RayCounters> tile_counters(static_cast<size_t>(tiles));
   if (kCount) result.cost.assign(static_cast<size_t>(w) * h, 0.f);
   std::atomic<int> done{0};
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
-    set_denormal_modes();
-    for (int tile = range.begin(); tile != range.end(); ++tile) {
-      RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
-      const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
-      for (int y = y0; y < std::min(y0 + ts, h); ++y) {
-        for (int x = x0; x < std::min(x0 + ts, w); ++x) {
-          const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
-          TraceContext ctx;
-          Color sum(0.f);
-          for (int s = 0; s < sampler.spp(); ++s) {
-            Vec2 off = sampler.sample(pixel, s);
-            Ray ray = scene.camera.generate((x + off.x) / w, (y + off.y) / h, aspect);
-            sum += integrator.trace_camera(ray, ctx);
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
+        set_denormal_modes();
+        for (int tile = range.begin(); tile != range.end(); ++tile) {
+          RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
+          const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
+          for (int y = y0; y < std::min(y0 + ts, h); ++y) {
+            for (int x = x0; x < std::min(x0 + ts, w); ++x) {
+              const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
+              TraceContext ctx;
+              Color sum(0.f);
+              for (int s = 0; s < sampler.spp(); ++s) {
+                Vec2 off = sampler.sample(pixel, s);
+                Ray ray = scene.camera.generate((x + off.x) / w, (y + off.y) / h, aspect);
+                sum += integrator.trace_camera(ray, ctx);
+              }
+              result.film.set(x, y, sum * inv_spp);
+              counters += ctx.counters;
+              if (kCount) result.cost[pixel] = static_cast<float>(ctx.cost.cost()) * inv_spp;
+            }
           }
-          result.film.set(x, y, sum * inv_spp);
-          counters += ctx.counters;
-          if (kCount) result.cost[pixel] = static_cast<float>(ctx.cost.cost()) * inv_spp;
+          int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+          if (options.progress) options.progress(finished, tiles);
         }
-      }
-      int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
-      if (options.progress) options.progress(finished, tiles);
-    }
-  });
+      });
   for (const RayCounters& c : tile_counters) result.counters += c;
 }
 
@@ -80,16 +81,19 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   SceneIntersector intersector(scene.geometry, Accelerator{});
   arena.execute([&] {
     set_denormal_modes();
-    intersector =
-        SceneIntersector(scene.geometry, build_accelerator(result.plan.accel, scene.geometry, options.accel_options));
+    intersector = SceneIntersector(
+        scene.geometry,
+        build_accelerator(result.plan.accel, scene.geometry, options.accel_options));
   });
   result.build_s = seconds_since(t0);
   result.accel = intersector.stats();
 
   t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
-    if (options.cost) render_tiles<true>(scene, options, intersector, result);
-    else render_tiles<false>(scene, options, intersector, result);
+    if (options.cost)
+      render_tiles<true>(scene, options, intersector, result);
+    else
+      render_tiles<false>(scene, options, intersector, result);
   });
   result.render_s = seconds_since(t0);
   return result;

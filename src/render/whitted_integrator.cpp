@@ -48,8 +48,8 @@ Color WhittedIntegrator<kCount>::trace_camera(const Ray& ray, TraceContext& ctx)
 }
 
 template <bool kCount>
-Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, const MediumStack& media,
-                               TraceContext& ctx) const {
+Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight,
+                                       const MediumStack& media, TraceContext& ctx) const {
   Hit hit{ray.tmax};
   if (!intersect(ray, hit, ctx)) return scene_.settings.background;
   return shade(ray, hit, depth, weight, media, ctx);
@@ -57,11 +57,10 @@ Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, 
 
 template <bool kCount>
 Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist,
-                                       TraceContext& ctx) const {
+                                               TraceContext& ctx) const {
   ctx.counters.count(RayKind::kShadow);
   Ray r{origin, dir, 0.f, dist};
-  if (!scene_.settings.transmissive_shadows)
-    return occluded(r, ctx) ? Color(0.f) : Color(1.f);
+  if (!scene_.settings.transmissive_shadows) return occluded(r, ctx) ? Color(0.f) : Color(1.f);
   // Walk through transmissive occluders, attenuating by each one's kt.
   Color T(1.f);
   for (int crossings = 0; crossings < 64; ++crossings) {
@@ -81,8 +80,9 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
 }
 
 template <bool kCount>
-void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight,
-                              const MediumStack& media, TraceContext& ctx, Color& out) const {
+void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k,
+                                      Color weight, const MediumStack& media, TraceContext& ctx,
+                                      Color& out) const {
   if (!(max_component(k) > 0.f)) return;
   const Color w = weight * k;
   if (max_component(w) < scene_.settings.min_contribution) return;
@@ -92,7 +92,7 @@ void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int d
 
 template <bool kCount>
 Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth, Color weight,
-                               const MediumStack& media, TraceContext& ctx) const {
+                                       const MediumStack& media, TraceContext& ctx) const {
   const SurfaceInfo s = intersector_.geometry().surface(ray, hit);
   const Material& m = scene_.materials[s.material];
   const Vec3 wo = -glm::normalize(ray.dir);

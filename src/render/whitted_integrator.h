@@ -32,14 +32,19 @@ class WhittedIntegrator {
 
  private:
   bool intersect(const Ray& ray, Hit& hit, TraceContext& ctx) const {
-    if constexpr (kCount) return intersector_.intersect(ray, hit, ctx.cost);
-    else return intersector_.intersect(ray, hit);
+    if constexpr (kCount)
+      return intersector_.intersect(ray, hit, ctx.cost);
+    else
+      return intersector_.intersect(ray, hit);
   }
   bool occluded(const Ray& ray, TraceContext& ctx) const {
-    if constexpr (kCount) return intersector_.occluded(ray, ctx.cost);
-    else return intersector_.occluded(ray);
+    if constexpr (kCount)
+      return intersector_.occluded(ray, ctx.cost);
+    else
+      return intersector_.occluded(ray);
   }
-  Color trace(const Ray& ray, int depth, Color weight, const MediumStack& media, TraceContext& ctx) const;
+  Color trace(const Ray& ray, int depth, Color weight, const MediumStack& media,
+              TraceContext& ctx) const;
   Color shade(const Ray& ray, const Hit& hit, int depth, Color weight, const MediumStack& media,
               TraceContext& ctx) const;
   /// Fraction of the light that reaches `origin` along `dir` within `dist`.

@@ -123,7 +123,7 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         BadCase{"missing", nullptr}, BadCase{"empty", ""}, BadCase{"invalid", "{\"camera\": ["},
         BadCase{"unknown_key", "{" CAM ", \"objects\": [{\"type\": \"sphere\", \"center\": "
-                                       "[0,0,0], \"radius\": 1, \"colr\": 1}]}"},
+                               "[0,0,0], \"radius\": 1, \"colr\": 1}]}"},
         BadCase{"wrong_type",
                 "{" CAM
                 ", \"objects\": [{\"type\": \"sphere\", \"center\": \"origin\", \"radius\": 1}]}"},
@@ -140,7 +140,7 @@ INSTANTIATE_TEST_SUITE_P(
             "degenerate_camera",
             R"({"camera": {"type": "perspective", "eye": [0,0,5], "look_at": [0,0,0], "up": [0,0,-3]}})"},
         BadCase{"unknown_material", "{" CAM ", \"objects\": [{\"type\": \"plane\", \"point\": "
-                                            "[0,0,0], \"normal\": [0,1,0], \"material\": \"x\"}]}"},
+                                    "[0,0,0], \"normal\": [0,1,0], \"material\": \"x\"}]}"},
         BadCase{"zero_image", "{" CAM ", \"image\": {\"width\": 0, \"height\": 480}}"},
         BadCase{"huge_image", "{" CAM ", \"image\": {\"width\": 1000000, \"height\": 1000000}}"}),
     [](const testing::TestParamInfo<BadCase>& param_info) {

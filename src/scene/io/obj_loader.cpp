@@ -2,7 +2,11 @@
 
 #include <tiny_obj_loader.h>
 
+#include <charconv>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <unordered_map>
 
 namespace whitted {
@@ -34,12 +38,35 @@ Material from_mtl(const tinyobj::material_t& m) {
   return out;
 }
 
+/// tinyobjloader reads "nan", "inf" or "1e999" in a vertex as 0 or infinity
+/// without a word; check every number of the v, vn and vt lines first, with a line number.
+void check_vertex_numbers(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (size_t number = 1; std::getline(in, line); ++number) {
+    size_t pos = line.find_first_not_of(" \t");
+    if (pos == std::string::npos || line[pos] != 'v') continue;
+    std::istringstream tokens(line.substr(pos));
+    std::string keyword, token;
+    tokens >> keyword;
+    if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
+    while (tokens >> token) {
+      double value = 0;
+      auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+      if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(value))
+        throw InputError(path + ":" + std::to_string(number) + ": '" + token +
+                         "' is not a finite number (in a '" + keyword + "' line)");
+    }
+  }
+}
+
 }  // namespace
 
 void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& xf,
                    std::optional<uint32_t> material) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot open file");
+  check_vertex_numbers(path);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
@@ -71,6 +98,15 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   std::vector<DVec3> positions, normals;
   std::unordered_map<uint64_t, uint32_t> vertex_of;  // (v, vn) -> vertex, only with normals
   const bool use_normals = nn > 0;
+  // NaN or infinite coordinates would poison every box above them (NUMERICS.md H9).
+  for (size_t i = 0; i < attrib.vertices.size(); ++i)
+    if (!std::isfinite(attrib.vertices[i]))
+      throw InputError(path + ": vertex " + std::to_string(i / 3 + 1) +
+                       ": coordinate is not a finite number");
+  for (size_t i = 0; i < attrib.normals.size(); ++i)
+    if (!std::isfinite(attrib.normals[i]))
+      throw InputError(path + ": normal " + std::to_string(i / 3 + 1) +
+                       ": component is not a finite number");
   if (!use_normals) {
     positions.resize(nv);
     for (size_t i = 0; i < nv; ++i)

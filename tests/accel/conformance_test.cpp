@@ -1,0 +1,109 @@
+// Every in-house structure returns exactly what brute force returns (same hit,
+// primitive and t bit for bit) over fixed-seed camera, shadow, reflection,
+// refraction and random rays; Embree agrees on nearly all of them.
+
+#include "accel/accelerator.h"
+#include "lab/cross_check.h"
+#include "scene/io/load.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <sstream>
+
+namespace whitted {
+namespace {
+
+/// A soup of triangles, spheres and clipped quadrics, with a floor plane.
+std::string soup_scene() {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(-4.f, 4.f), s(0.05f, 0.6f);
+  std::ostringstream o;
+  auto v = [&](float a, float b, float c) { o << '[' << a << ',' << b << ',' << c << ']'; };
+  o << R"({"camera": {"type": "perspective", "eye": [3, 4, 12], "look_at": [0, 0, 0], "fov_y_deg": 50},
+    "image": {"width": 160, "height": 120},
+    "lights": [{"type": "point", "position": [5, 9, 5]}], "objects": [)";
+  for (int i = 0; i < 300; ++i) {
+    const float x = u(rng), y = u(rng), z = u(rng), r = s(rng);
+    if (i % 3 == 0) {
+      o << R"({"type": "triangle", "vertices": [)";
+      v(x, y, z);
+      o << ',';
+      v(x + r, y + u(rng) * 0.1f, z);
+      o << ',';
+      v(x, y + r, z + u(rng) * 0.1f);
+      o << "]},";
+    } else if (i % 3 == 1) {
+      o << R"({"type": "sphere", "center": )";
+      v(x, y, z);
+      o << R"(, "radius": )" << r << "},";
+    } else {
+      o << R"({"type": "cylinder", "base": )";
+      v(x, y, z);
+      o << R"(, "axis": )";
+      v(r, 2 * r, -r);
+      o << R"(, "radius": )" << r / 2 << R"(, "capped": true},)";
+    }
+  }
+  o << R"({"type": "plane", "point": [0, -5, 0], "normal": [0, 1, 0]}]})";
+  return o.str();
+}
+
+class Conformance : public testing::TestWithParam<std::string> {
+ protected:
+  Scene load() {
+    if (GetParam() == "soup") return test::load_scene_text(soup_scene());
+    return load_scene(test::source_path("scenes/" + GetParam() + ".json"));
+  }
+};
+
+TEST_P(Conformance, EveryInHouseStructureIsIdenticalToList) {
+  Scene scene = load();
+  CheckOptions opt;
+  opt.rays = 30000;
+  const SceneIntersector reference(scene.geometry, build_accelerator("list", scene.geometry));
+  const std::vector<RaySet> sets = check_ray_sets(scene, reference, opt);
+  for (const std::string& name : accelerator_names()) {
+    if (!is_in_house(name) || name == "list") continue;
+    CheckResult r = cross_check(scene, sets, name, "list", opt);
+    EXPECT_EQ(r.stride, 1u);
+    EXPECT_GT(r.rays, 20000u);
+    EXPECT_EQ(r.disagree, 0u) << name << ": first at "
+                              << (r.examples.empty() ? "" : r.examples[0].kind);
+  }
+}
+
+TEST_P(Conformance, EmbreeAgreesOnNearlyEveryRay) {
+  Scene scene = load();
+  CheckOptions opt;
+  opt.rays = 30000;
+  const SceneIntersector reference(scene.geometry, build_accelerator("bvh", scene.geometry));
+  const std::vector<RaySet> sets = check_ray_sets(scene, reference, opt);
+  for (const char* spheres : {"native", "user"}) {
+    opt.accel_options.set("embree", "spheres", spheres);
+    CheckResult r = cross_check(scene, sets, "bvh", "embree", opt);
+    EXPECT_GE(double(r.agree) / double(r.rays), 0.9999) << spheres << " spheres";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Conformance,
+                         testing::Values("showcase", "cornell", "whitted1980", "soup"));
+
+TEST(Conformance, SharedBunnyAgainstListAndEmbree) {
+  const std::string bunny = std::string(WHITTED_SHARED_DIR) + "/scenes/meshes/stanford-bunny.obj";
+  if (!std::filesystem::exists(bunny)) GTEST_SKIP() << "../shared/scenes/meshes not present";
+  Scene scene = load_scene(bunny);
+  CheckOptions opt;
+  opt.rays = 20000;
+  const SceneIntersector reference(scene.geometry, build_accelerator("bvh", scene.geometry));
+  const std::vector<RaySet> sets = check_ray_sets(scene, reference, opt);
+  CheckResult vs_list = cross_check(scene, sets, "bvh", "list", opt);
+  EXPECT_EQ(vs_list.disagree, 0u);
+  EXPECT_GT(vs_list.rays, 500u);
+  CheckResult vs_embree = cross_check(scene, sets, "bvh", "embree", opt);
+  EXPECT_GE(double(vs_embree.agree) / double(vs_embree.rays), 0.9999);
+}
+
+}  // namespace
+}  // namespace whitted
