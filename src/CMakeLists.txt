@@ -34,6 +34,7 @@ add_library(whitted_core STATIC
   scene/io/json_reader.cpp
   scene/io/load.cpp
   scene/io/obj_loader.cpp
+  scene/io/ply_loader.cpp
 )
 target_include_directories(whitted_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${CMAKE_CURRENT_BINARY_DIR}/generated)

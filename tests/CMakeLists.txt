@@ -19,6 +19,7 @@ add_executable(whitted_tests
   render/sampler_test.cpp
   scene/json_loader_test.cpp
   scene/obj_loader_test.cpp
+  scene/ply_loader_test.cpp
   test_util.cpp
 )
 target_include_directories(whitted_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,7 +4,7 @@ namespace whitted {
 
 Bvh::Config Bvh::Config::from(const AccelOptions& o) {
   Config c;
-  c.bins = o.get_int(kName, "bins", c.bins, 2, 256);
+  c.bins = o.get_int(kName, "bins", c.bins, 2, 32);
   c.max_leaf_size = o.get_int(kName, "max_leaf_size", c.max_leaf_size, 1, 255);
   c.traversal_cost =
       static_cast<float>(o.get_double(kName, "traversal_cost", c.traversal_cost, 0.0, 1e6));
@@ -20,7 +20,7 @@ bool Bvh::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   // Boxes whose entry lies within rounding of the current hit are kept, so a
   // tie at equal t (resolved by primitive id) is never culled: the same answer as list.
   constexpr float kSlack = 1.f + 2.f * gamma(3);
-  const RayBoxData rb(ray);
+  const PreparedRay rb(ray);
   struct Entry {
     uint32_t node;
     float t;
@@ -36,7 +36,7 @@ bool Bvh::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
     if (n.is_leaf()) {
       for (uint32_t i = n.index; i < n.index + n.count; ++i) {
         if (kCount) ++stats->tests;
-        if (geometry_->intersect(prim_ids_[i], ray, hit)) {
+        if (geometry_->intersect(prim_ids_[i], rb, hit)) {
           found = true;
           if (kAnyHit) return true;
         }

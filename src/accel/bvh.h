@@ -31,7 +31,7 @@ static_assert(sizeof(BvhNode) == 32);
 class Bvh {
  public:
   struct Config {
-    int bins = 16;                  ///< SAH bins per axis
+    int bins = 16;                  ///< SAH bins per axis (2 to 32)
     int max_leaf_size = 8;          ///< a node with more primitives is always split
     float traversal_cost = 1.f;     ///< SAH cost of visiting a node
     float intersection_cost = 1.f;  ///< SAH cost of one primitive test

@@ -15,12 +15,14 @@
 #include <chrono>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 
 namespace whitted {
 
 namespace {
 
-constexpr int kMaxBins = 256;
+constexpr int kMaxBins =
+    32;  // keeps the per-node bin arrays small (they are initialised for every node)
 constexpr uint32_t kParallelTaskSize = 4096;  ///< subtrees at least this big become tasks
 constexpr uint32_t kParallelBinSize = 65536;  ///< nodes at least this big bin in parallel
 constexpr int kMedianSplitDepth =
@@ -33,9 +35,32 @@ struct BuildNode {
   std::unique_ptr<BuildNode> left, right;
 };
 
+/// Per-bin primitive boxes, centroid boxes and counts. Only the first `bins`
+/// entries are initialised: a node never pays for the capacity it does not use.
+struct BinBox {  // trivially constructible, unlike Aabb: set up only when used
+  Vec3 lo, hi;
+  void reset() {
+    lo = Vec3(kInfinity);
+    hi = Vec3(-kInfinity);
+  }
+  void extend(Vec3 l, Vec3 h) {
+    lo = glm::min(lo, l);
+    hi = glm::max(hi, h);
+  }
+  void extend(const BinBox& b) { extend(b.lo, b.hi); }
+  Aabb aabb() const { return {lo, hi}; }
+};
+static_assert(std::is_trivially_default_constructible_v<BinBox>);
+
 struct Bins {
-  std::array<std::array<Aabb, kMaxBins>, 3> box;
-  std::array<std::array<uint32_t, kMaxBins>, 3> count{};
+  BinBox box[3][kMaxBins];
+  BinBox centres[3][kMaxBins];
+  uint32_t count[3][kMaxBins];
+};
+
+/// Boxes of the primitives in a range and of their centroids.
+struct RangeBounds {
+  Aabb box, centres;
 };
 
 class Builder {
@@ -44,16 +69,25 @@ class Builder {
           std::vector<uint32_t>& ids)
       : cfg_(c), boxes_(boxes), centres_(centres), ids_(ids), bins_(std::min(c.bins, kMaxBins)) {}
 
-  std::unique_ptr<BuildNode> build(uint32_t begin, uint32_t end, int depth) {
+  RangeBounds bounds_of(uint32_t begin, uint32_t end) const {
+    RangeBounds r;
+    for (uint32_t i = begin; i < end; ++i) {
+      r.box.extend(boxes_[ids_[i]]);
+      r.centres.extend(centres_[ids_[i]]);
+    }
+    return r;
+  }
+
+  /// `bounds` are those of the primitives in [begin, end), computed by the parent.
+  std::unique_ptr<BuildNode> build(uint32_t begin, uint32_t end, int depth,
+                                   const RangeBounds& bounds) {
     auto node = std::make_unique<BuildNode>();
     node->begin = begin;
     node->end = end;
-    Aabb centre_box;
-    for (uint32_t i = begin; i < end; ++i) {
-      node->box.extend(boxes_[ids_[i]]);
-      centre_box.extend(centres_[ids_[i]]);
-    }
+    node->box = bounds.box;
+    const Aabb& centre_box = bounds.centres;
     const uint32_t n = end - begin;
+    RangeBounds left_bounds, right_bounds;
     if (n <= 1) return node;
 
     uint32_t mid = begin;
@@ -69,6 +103,8 @@ class Builder {
             ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
             [&](uint32_t a, uint32_t b) { return centres_[a][axis] < centres_[b][axis]; });
       node->axis = axis;
+      left_bounds = bounds_of(begin, mid);
+      right_bounds = bounds_of(mid, end);
     } else {
       Bins bins = bin(begin, end, centre_box);
       float best_cost = kInfinity;
@@ -81,7 +117,7 @@ class Builder {
         Aabb acc;
         uint32_t cnt = 0;
         for (int b = bins_ - 1; b > 0; --b) {
-          acc.extend(bins.box[axis][b]);
+          acc.extend(bins.box[axis][b].aabb());
           cnt += bins.count[axis][b];
           right_area[b] = acc.half_area();
           right_count[b] = cnt;
@@ -89,7 +125,7 @@ class Builder {
         acc = Aabb{};
         cnt = 0;
         for (int b = 0; b < bins_ - 1; ++b) {
-          acc.extend(bins.box[axis][b]);
+          acc.extend(bins.box[axis][b].aabb());
           cnt += bins.count[axis][b];
           if (cnt == 0 || right_count[b + 1] == 0) continue;
           float cost = acc.half_area() * cnt + right_area[b + 1] * right_count[b + 1];
@@ -112,13 +148,18 @@ class Builder {
       });
       mid = static_cast<uint32_t>(it - ids_.begin());
       node->axis = best_axis;
+      for (int b = 0; b < bins_; ++b) {
+        RangeBounds& side = b < best_split ? left_bounds : right_bounds;
+        side.box.extend(bins.box[best_axis][b].aabb());
+        side.centres.extend(bins.centres[best_axis][b].aabb());
+      }
     }
     if (n >= kParallelTaskSize) {
-      tbb::parallel_invoke([&] { node->left = build(begin, mid, depth + 1); },
-                           [&] { node->right = build(mid, end, depth + 1); });
+      tbb::parallel_invoke([&] { node->left = build(begin, mid, depth + 1, left_bounds); },
+                           [&] { node->right = build(mid, end, depth + 1, right_bounds); });
     } else {
-      node->left = build(begin, mid, depth + 1);
-      node->right = build(mid, end, depth + 1);
+      node->left = build(begin, mid, depth + 1, left_bounds);
+      node->right = build(mid, end, depth + 1, right_bounds);
     }
     return node;
   }
@@ -130,27 +171,47 @@ class Builder {
   }
 
   void bin_range(uint32_t begin, uint32_t end, const Aabb& cb, Bins& out) const {
+    float scale[3];
+    bool active[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      const float extent = cb.hi[axis] - cb.lo[axis];
+      active[axis] = extent > 0.f;
+      scale[axis] = active[axis] ? bins_ / extent : 0.f;
+    }
     for (uint32_t i = begin; i < end; ++i) {
       const uint32_t id = ids_[i];
+      const Vec3 c = centres_[id];
+      const Aabb& box = boxes_[id];
       for (int axis = 0; axis < 3; ++axis) {
-        const float extent = cb.hi[axis] - cb.lo[axis];
-        if (!(extent > 0.f)) continue;
-        const int b = bin_index(centres_[id][axis], cb.lo[axis], bins_ / extent);
-        out.box[axis][b].extend(boxes_[id]);
+        if (!active[axis]) continue;
+        const int b = bin_index(c[axis], cb.lo[axis], scale[axis]);
+        out.box[axis][b].extend(box.lo, box.hi);
+        out.centres[axis][b].extend(c, c);
         ++out.count[axis][b];
       }
     }
   }
 
+  Bins empty_bins() const {
+    Bins b;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int k = 0; k < bins_; ++k) {
+        b.box[axis][k].reset();
+        b.centres[axis][k].reset();
+        b.count[axis][k] = 0;
+      }
+    return b;
+  }
+
   Bins bin(uint32_t begin, uint32_t end, const Aabb& cb) const {
     if (end - begin < kParallelBinSize) {
-      Bins b;
+      Bins b = empty_bins();
       bin_range(begin, end, cb, b);
       return b;
     }
     // Box unions and counts are exact, so the reduction order cannot change the result.
     return tbb::parallel_reduce(
-        tbb::blocked_range<uint32_t>(begin, end, 16384), Bins{},
+        tbb::blocked_range<uint32_t>(begin, end, 16384), empty_bins(),
         [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
           bin_range(r.begin(), r.end(), cb, acc);
           return acc;
@@ -159,6 +220,7 @@ class Builder {
           for (int axis = 0; axis < 3; ++axis)
             for (int k = 0; k < bins_; ++k) {
               a.box[axis][k].extend(b.box[axis][k]);
+              a.centres[axis][k].extend(b.centres[axis][k]);
               a.count[axis][k] += b.count[axis][k];
             }
           return a;
@@ -216,7 +278,8 @@ void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes,
   stats_.primitives = boxes.size();
   if (!prim_ids_.empty()) {
     Builder builder(config_, boxes, centres, prim_ids_);
-    std::unique_ptr<BuildNode> root = builder.build(0, static_cast<uint32_t>(prim_ids_.size()), 0);
+    const uint32_t n = static_cast<uint32_t>(prim_ids_.size());
+    std::unique_ptr<BuildNode> root = builder.build(0, n, 0, builder.bounds_of(0, n));
     nodes_.reserve(2 * prim_ids_.size());
     Flattener f{nodes_, stats_, config_, root->box.half_area()};
     f.flatten(*root, 1);

@@ -17,24 +17,27 @@ void ListAccel::build(const Geometry& geometry, std::span<const Aabb> boxes,
 }
 
 bool ListAccel::intersect(const Ray& ray, Hit& hit) const {
+  const PreparedRay pr(ray);
   bool found = false;
-  for (uint32_t i = 0; i < count_; ++i) found |= geometry_->intersect(i, ray, hit);
+  for (uint32_t i = 0; i < count_; ++i) found |= geometry_->intersect(i, pr, hit);
   return found;
 }
 
 bool ListAccel::occluded(const Ray& ray) const {
+  const PreparedRay pr(ray);
   for (uint32_t i = 0; i < count_; ++i) {
     Hit h{ray.tmax};
-    if (geometry_->intersect(i, ray, h)) return true;
+    if (geometry_->intersect(i, pr, h)) return true;
   }
   return false;
 }
 
 bool ListAccel::occluded(const Ray& ray, TraversalStats& stats) const {
+  const PreparedRay pr(ray);
   for (uint32_t i = 0; i < count_; ++i) {
     ++stats.tests;
     Hit h{ray.tmax};
-    if (geometry_->intersect(i, ray, h)) return true;
+    if (geometry_->intersect(i, pr, h)) return true;
   }
   return false;
 }

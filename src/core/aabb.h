@@ -2,6 +2,7 @@
 // Axis-aligned boxes and the conservative slab test of NUMERICS.md H6.
 
 #include "core/math.h"
+#include "core/prepared_ray.h"
 #include "core/ray.h"
 
 #include <algorithm>
@@ -32,34 +33,33 @@ struct Aabb {
   bool finite() const { return is_finite(lo) && is_finite(hi); }
 };
 
-/// Precomputed per-ray data for box tests (Williams et al. 2005): 1/d keeps the
-/// sign of a -0 component, so axis-parallel rays need no special case.
-struct RayBoxData {
-  Vec3 org;
-  Vec3 inv_dir;
-  explicit RayBoxData(const Ray& r)
-      : org(r.org), inv_dir(1.f / r.dir.x, 1.f / r.dir.y, 1.f / r.dir.z) {}
-};
-
-/// Slab test over [tmin, tmax]. Conservative: the far distance is scaled by
-/// 1 + 2 gamma(3) (pbrt-v4, Ize 2013) so rounding never culls a box the ray
-/// touches; a NaN slab (origin on a plane with d = +-0) leaves the interval
-/// unchanged instead of rejecting. Returns the entry distance or +inf.
-inline float intersect_box(const Aabb& b, const RayBoxData& r, float tmin, float tmax) {
+/// Slab test over [tmin, tmax] (Williams et al. 2005): the signs of the
+/// reciprocal direction pick each axis' near and far planes, so -0 needs no
+/// special case. Conservative: the far distance is scaled by 1 + 2 gamma(3)
+/// (pbrt-v4, Ize 2013) so rounding never culls a box the ray touches. A NaN slab
+/// (origin exactly on a plane with d = +-0: 0 x inf) leaves the interval
+/// unchanged, because the comparisons are written so NaN loses them.
+/// Returns the entry distance, or +inf for a miss.
+inline float intersect_box(const Aabb& b, const PreparedRay& r, float tmin, float tmax) {
   constexpr float kFarScale = 1.f + 2.f * gamma(3);
-  for (int a = 0; a < 3; ++a) {
-    float t0 = (b.lo[a] - r.org[a]) * r.inv_dir[a];
-    float t1 = (b.hi[a] - r.org[a]) * r.inv_dir[a];
-    // NaN only when d = 0 and the origin lies on a slab plane: the ray runs
-    // inside that slab's boundary, so the slab does not constrain it.
-    if (t0 != t0 || t1 != t1) continue;
-    if (t0 > t1) std::swap(t0, t1);
-    t1 *= kFarScale;
-    tmin = t0 > tmin ? t0 : tmin;
-    tmax = t1 < tmax ? t1 : tmax;
-    if (tmin > tmax) return kInfinity;
-  }
-  return tmin;
+  const Vec3& o = r.ray.org;
+  const float nx = ((r.neg[0] ? b.hi.x : b.lo.x) - o.x) * r.inv_dir.x;
+  const float fx = ((r.neg[0] ? b.lo.x : b.hi.x) - o.x) * r.inv_dir.x;
+  const float ny = ((r.neg[1] ? b.hi.y : b.lo.y) - o.y) * r.inv_dir.y;
+  const float fy = ((r.neg[1] ? b.lo.y : b.hi.y) - o.y) * r.inv_dir.y;
+  const float nz = ((r.neg[2] ? b.hi.z : b.lo.z) - o.z) * r.inv_dir.z;
+  const float fz = ((r.neg[2] ? b.lo.z : b.hi.z) - o.z) * r.inv_dir.z;
+  tmin = nx > tmin ? nx : tmin;
+  tmin = ny > tmin ? ny : tmin;
+  tmin = nz > tmin ? nz : tmin;
+  float far = tmax;
+  far = fx < far ? fx : far;
+  far = fy < far ? fy : far;
+  far = fz < far ? fz : far;
+  // Scaling only the slabs' own far bounds (not the caller's tmax) keeps the
+  // factor where the rounding is; far == tmax needs no slack.
+  if (far != tmax) far *= kFarScale;
+  return tmin <= far ? tmin : kInfinity;
 }
 
 }  // namespace whitted

@@ -4,10 +4,6 @@ namespace whitted {
 
 namespace {
 
-Vec3 permute(Vec3 v, int x, int y, int z) {
-  return {v[x], v[y], v[z]};
-}
-
 /// The 2D edge function a.x b.y - a.y b.x. Products of two floats are exact in
 /// double, so the one rounding of the difference keeps the exact sign and the
 /// value for a shared edge is the exact negation of its neighbour's: this is
@@ -18,18 +14,16 @@ double edge_function(Vec3 a, Vec3 b) {
 
 }  // namespace
 
-bool intersect_triangle(const Ray& ray, Vec3 p0, Vec3 p1, Vec3 p2, float tmax, TriangleHit& out) {
-  // Translate to the ray origin, permute so the dominant axis of d is z, shear so d = +z.
-  Vec3 p0t = p0 - ray.org, p1t = p1 - ray.org, p2t = p2 - ray.org;
-  int kz = max_dimension(abs(ray.dir));
-  int kx = kz + 1 == 3 ? 0 : kz + 1;
-  int ky = kx + 1 == 3 ? 0 : kx + 1;
-  Vec3 d = permute(ray.dir, kx, ky, kz);
-  if (d.z == 0.f || !std::isfinite(d.z)) return false;
-  p0t = permute(p0t, kx, ky, kz);
-  p1t = permute(p1t, kx, ky, kz);
-  p2t = permute(p2t, kx, ky, kz);
-  float sx = -d.x / d.z, sy = -d.y / d.z, sz = 1.f / d.z;
+bool intersect_triangle(const PreparedRay& pr, Vec3 p0, Vec3 p1, Vec3 p2, float tmax,
+                        TriangleHit& out) {
+  // Translate to the ray origin and permute so the dominant axis of d is z
+  // (both precomputed per ray), then shear so d = +z.
+  const float sx = pr.sx, sy = pr.sy, sz = pr.sz;
+  if (!std::isfinite(sz)) return false;  // zero or NaN direction
+  const Vec3& o = pr.org_perm;
+  Vec3 p0t(p0[pr.kx] - o.x, p0[pr.ky] - o.y, p0[pr.kz] - o.z);
+  Vec3 p1t(p1[pr.kx] - o.x, p1[pr.ky] - o.y, p1[pr.kz] - o.z);
+  Vec3 p2t(p2[pr.kx] - o.x, p2[pr.ky] - o.y, p2[pr.kz] - o.z);
   p0t.x += sx * p0t.z;
   p0t.y += sy * p0t.z;
   p1t.x += sx * p1t.z;

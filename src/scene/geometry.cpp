@@ -34,12 +34,13 @@ void Geometry::bounds(std::vector<Aabb>& boxes, std::vector<Vec3>& centres) cons
   for (uint32_t i = 0; i < boxes.size(); ++i) centres[i] = boxes[i].centre();
 }
 
-bool Geometry::intersect(uint32_t prim, const Ray& ray, Hit& hit) const {
+bool Geometry::intersect(uint32_t prim, const PreparedRay& pr, Hit& hit) const {
+  const Ray& ray = pr.ray;
   if (prim < sphere_begin()) {
     const glm::uvec3 v = tri_indices[prim];
     TriangleHit th;
     // The tie rule needs hits at t == hit.t too, so test against the next float up.
-    if (!intersect_triangle(ray, positions[v.x], positions[v.y], positions[v.z],
+    if (!intersect_triangle(pr, positions[v.x], positions[v.y], positions[v.z],
                             next_float_up(hit.t), th))
       return false;
     if (!(th.t > ray.tmin) || !hit.is_closer(th.t, prim)) return false;

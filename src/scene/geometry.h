@@ -5,6 +5,7 @@
 
 #include "core/aabb.h"
 #include "core/math.h"
+#include "core/prepared_ray.h"
 #include "geometry/hit.h"
 #include "geometry/quadric.h"
 
@@ -71,7 +72,10 @@ class Geometry {
 
   /// The one primitive test every structure shares: if `prim` is hit in
   /// (ray.tmin, hit) under Hit's tie rule, update `hit` and return true.
-  bool intersect(uint32_t prim, const Ray& ray, Hit& hit) const;
+  bool intersect(uint32_t prim, const PreparedRay& ray, Hit& hit) const;
+  bool intersect(uint32_t prim, const Ray& ray, Hit& hit) const {
+    return intersect(prim, PreparedRay(ray), hit);
+  }
 
   /// Closest hit among the unbounded primitives (tested beside the structure).
   bool intersect_unbounded(const Ray& ray, Hit& hit) const;

@@ -8,7 +8,7 @@ namespace {
 const Aabb kUnit{{0, 0, 0}, {1, 1, 1}};
 
 float slab(const Ray& r, const Aabb& b = kUnit) {
-  return intersect_box(b, RayBoxData(r), r.tmin, r.tmax);
+  return intersect_box(b, PreparedRay(r), r.tmin, r.tmax);
 }
 
 TEST(Aabb, SlabTestEntryDistance) {

@@ -3,6 +3,7 @@
 #include "scene/io/json_reader.h"
 #include "scene/io/load.h"
 #include "scene/io/obj_loader.h"
+#include "scene/io/ply_loader.h"
 #include "scene/limits.h"
 #include "scene/shapes.h"
 
@@ -455,9 +456,12 @@ class JsonSceneLoader {
       std::optional<uint32_t> m;
       if (JsonReader::find(o, "material")) m = material_ref(o, p);
       const std::string ext = file_extension(resolved);
-      if (ext != ".obj")
-        r_.fail(p + "/file", "unsupported mesh format '" + ext + "' (supported: .obj)");
-      load_obj_mesh(b_, resolved, xf, m);
+      if (ext == ".obj")
+        load_obj_mesh(b_, resolved, xf, m);
+      else if (ext == ".ply")
+        load_ply_mesh(b_, resolved, xf, m);
+      else
+        r_.fail(p + "/file", "unsupported mesh format '" + ext + "' (supported: .obj, .ply)");
       return;
     }
     const Json* pj = JsonReader::find(o, "positions");
@@ -510,8 +514,11 @@ class JsonSceneLoader {
       stack_.pop_back();
     } else if (ext == ".obj") {
       load_obj_mesh(b_, resolved, xf, std::nullopt);
+    } else if (ext == ".ply") {
+      load_ply_mesh(b_, resolved, xf, std::nullopt);
     } else {
-      r_.fail(p + "/file", "unsupported include format '" + ext + "' (supported: .json, .obj)");
+      r_.fail(p + "/file",
+              "unsupported include format '" + ext + "' (supported: .json, .obj, .ply)");
     }
   }
 };

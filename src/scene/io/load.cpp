@@ -2,6 +2,7 @@
 
 #include "scene/io/json_loader.h"
 #include "scene/io/obj_loader.h"
+#include "scene/io/ply_loader.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -43,15 +44,21 @@ Scene load_scene(const std::string& path) {
     load_json_scene(builder, path, DMat4(1.0), stack);
     return builder.finish();
   }
-  if (ext == ".obj") {
-    load_obj_mesh(builder, path, DMat4(1.0), std::nullopt);
-    builder.scene().warnings.add(path + ": no camera in an OBJ file; using the default framing");
-    builder.scene().warnings.add(path +
-                                 ": no lights in an OBJ file; using the default point light");
+  if (ext == ".obj" || ext == ".ply") {
+    if (ext == ".obj")
+      load_obj_mesh(builder, path, DMat4(1.0), std::nullopt);
+    else
+      load_ply_mesh(builder, path, DMat4(1.0), std::nullopt);
+    const std::string format = ext == ".obj" ? "an OBJ" : "a PLY";
+    builder.scene().warnings.add(path + ": no camera in " + format +
+                                 " file; using the default framing");
+    builder.scene().warnings.add(path + ": no lights in " + format +
+                                 " file; using the default point light");
     builder.add_light(builder.default_light());
     return builder.finish();
   }
-  throw InputError(path + ": unsupported scene format '" + ext + "' (supported: .json, .obj)");
+  throw InputError(path + ": unsupported scene format '" + ext +
+                   "' (supported: .json, .obj, .ply)");
 }
 
 }  // namespace whitted
