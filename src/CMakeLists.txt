@@ -6,6 +6,8 @@ add_library(whitted_core STATIC
   accel/bvh.cpp
   accel/bvh_build.cpp
   accel/embree_accel.cpp
+  accel/grid.cpp
+  accel/octree.cpp
   accel/list.cpp
   app/app.cpp
   app/bench_command.cpp

@@ -17,6 +17,9 @@ struct AccelStats {
   size_t max_depth = 0;
   double avg_leaf_size = 0.0;
   double sah_cost = 0.0;
+  double empty_share = 0.0;  ///< grid and octree: share of cells (leaves) holding no primitive
+  size_t references =
+      0;  ///< primitive references in leaves (> primitives when they are duplicated)
 
   double bytes_per_primitive() const {
     return primitives ? double(bytes) / double(primitives) : 0.0;

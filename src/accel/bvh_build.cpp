@@ -284,6 +284,7 @@ void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes,
     Flattener f{nodes_, stats_, config_, root->box.half_area()};
     f.flatten(*root, 1);
     stats_.sah_cost = f.sah;
+    stats_.references = prim_ids_.size();
     nodes_.shrink_to_fit();
   }
   stats_.nodes = nodes_.size();

@@ -27,6 +27,8 @@ nlohmann::json row_json(const BenchRow& r) {
                    {"max_depth", r.build.max_depth},
                    {"avg_leaf_size", r.build.avg_leaf_size},
                    {"sah_cost", r.build.sah_cost},
+                   {"empty_share", r.build.empty_share},
+                   {"references", r.build.references},
                    {"stride", r.stride}};
   if (r.embree_medium_build_ms > 0) j["embree_medium_build_ms"] = r.embree_medium_build_ms;
   for (const char* k : kKinds) {
