@@ -1,5 +1,6 @@
 // `whitted check`, `whitted bench` and the render-side accelerator options, run in-process.
 
+#include "accel/accelerator.h"
 #include "app/app.h"
 #include "image/image_io.h"
 #include "test_util.h"
@@ -67,7 +68,7 @@ TEST(BenchCommand, ReportsEveryStructureWithEqualHitCounts) {
   ASSERT_EQ(all.size(), 2u);
   for (const auto& scene : all) {
     EXPECT_EQ(scene["rays"], "standard");
-    ASSERT_EQ(scene["results"].size(), 3u) << "list, bvh, embree";
+    ASSERT_EQ(scene["results"].size(), accelerator_names().size()) << "--accel all";
     const auto& first = scene["results"][0];
     for (const auto& r : scene["results"]) {
       for (const char* key :
@@ -86,7 +87,7 @@ TEST(BenchCommand, ReportsEveryStructureWithEqualHitCounts) {
   EXPECT_EQ(header.rfind("commit,scene,rays,accel", 0), 0u);
   int lines = 0;
   for (std::string line; std::getline(in, line);) ++lines;
-  EXPECT_EQ(lines, 6);
+  EXPECT_EQ(lines, 2 * static_cast<int>(accelerator_names().size()));
 }
 
 const char* kSpheresOnly = R"({
