@@ -7,6 +7,7 @@ add_library(whitted_core STATIC
   accel/bvh_build.cpp
   accel/embree_accel.cpp
   accel/grid.cpp
+  accel/kdtree.cpp
   accel/octree.cpp
   accel/list.cpp
   app/app.cpp
@@ -35,6 +36,7 @@ add_library(whitted_core STATIC
   scene/io/json_loader.cpp
   scene/io/json_reader.cpp
   scene/io/load.cpp
+  scene/io/nff_loader.cpp
   scene/io/obj_loader.cpp
   scene/io/ply_loader.cpp
 )

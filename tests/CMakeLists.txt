@@ -19,6 +19,7 @@ add_executable(whitted_tests
   render/render_test.cpp
   render/sampler_test.cpp
   scene/json_loader_test.cpp
+  scene/nff_loader_test.cpp
   scene/obj_loader_test.cpp
   scene/ply_loader_test.cpp
   test_util.cpp

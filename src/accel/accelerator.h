@@ -8,6 +8,7 @@
 #include "accel/bvh.h"
 #include "accel/embree_accel.h"
 #include "accel/grid.h"
+#include "accel/kdtree.h"
 #include "accel/list.h"
 #include "accel/octree.h"
 #include "accel/traversal_stats.h"
@@ -36,7 +37,7 @@ concept AcceleratorType = requires(A a, const A ca, const Geometry& g, std::span
   { ca.stats() } -> std::same_as<AccelStats>;
 };
 
-using Accelerator = std::variant<ListAccel, Bvh, Octree, Grid, EmbreeAccel>;
+using Accelerator = std::variant<ListAccel, Bvh, KdTree, Octree, Grid, EmbreeAccel>;
 
 /// Names accepted by `--accel`, in a stable order.
 std::vector<std::string> accelerator_names();

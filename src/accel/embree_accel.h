@@ -30,7 +30,7 @@ class EmbreeAccel {
     /// hits at t ~ 1e-7 |p| on the surface a ray leaves even from our error-bounded
     /// origins, so rays start this far along, relative to the origin's largest
     /// coordinate (the coordinates are rebased to the camera). 0 turns it off.
-    double self_epsilon = 0x1p-18;
+    double self_epsilon = 0x1p-21;
     static Config from(const AccelOptions& options);
   };
   static constexpr const char* kName = "embree";

@@ -107,3 +107,31 @@ TEST(Conformance, SharedBunnyAgainstListAndEmbree) {
 
 }  // namespace
 }  // namespace whitted
+
+namespace whitted {
+namespace {
+
+class SpdConformance : public testing::TestWithParam<std::string> {};
+
+TEST_P(SpdConformance, EveryInHouseStructureIsIdenticalToList) {
+  const std::string path = std::string(WHITTED_SHARED_DIR) + "/scenes/spd/" + GetParam() + ".nff";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "../shared/scenes/spd not present";
+  Scene scene = load_scene(path);
+  CheckOptions opt;
+  opt.rays = 10000;
+  const SceneIntersector reference(scene.geometry, build_accelerator("bvh", scene.geometry));
+  const std::vector<RaySet> sets = check_ray_sets(scene, reference, opt);
+  for (const std::string& name : accelerator_names()) {
+    if (!is_in_house(name) || name == "list") continue;
+    CheckResult r = cross_check(scene, sets, name, "list", opt);
+    EXPECT_EQ(r.disagree, 0u) << name << " on " << GetParam();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Spd, SpdConformance,
+                         testing::Values("balls-s4", "rings-s7", "tetra-s6", "gears-s4",
+                                         "teapot-s12", "tree-s11", "mount-s6", "lattice-s12",
+                                         "shells-s5", "jacks-s1", "sombrero-s1"));
+
+}  // namespace
+}  // namespace whitted

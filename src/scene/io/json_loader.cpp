@@ -2,6 +2,7 @@
 
 #include "scene/io/json_reader.h"
 #include "scene/io/load.h"
+#include "scene/io/nff_loader.h"
 #include "scene/io/obj_loader.h"
 #include "scene/io/ply_loader.h"
 #include "scene/limits.h"
@@ -516,9 +517,11 @@ class JsonSceneLoader {
       load_obj_mesh(b_, resolved, xf, std::nullopt);
     } else if (ext == ".ply") {
       load_ply_mesh(b_, resolved, xf, std::nullopt);
+    } else if (ext == ".nff") {
+      load_nff(b_, resolved, xf, false);
     } else {
       r_.fail(p + "/file",
-              "unsupported include format '" + ext + "' (supported: .json, .obj, .ply)");
+              "unsupported include format '" + ext + "' (supported: .json, .nff, .obj, .ply)");
     }
   }
 };

@@ -1,6 +1,7 @@
 #include "scene/io/load.h"
 
 #include "scene/io/json_loader.h"
+#include "scene/io/nff_loader.h"
 #include "scene/io/obj_loader.h"
 #include "scene/io/ply_loader.h"
 
@@ -44,6 +45,10 @@ Scene load_scene(const std::string& path) {
     load_json_scene(builder, path, DMat4(1.0), stack);
     return builder.finish();
   }
+  if (ext == ".nff") {
+    load_nff(builder, path, DMat4(1.0), true);
+    return builder.finish();
+  }
   if (ext == ".obj" || ext == ".ply") {
     if (ext == ".obj")
       load_obj_mesh(builder, path, DMat4(1.0), std::nullopt);
@@ -58,7 +63,7 @@ Scene load_scene(const std::string& path) {
     return builder.finish();
   }
   throw InputError(path + ": unsupported scene format '" + ext +
-                   "' (supported: .json, .obj, .ply)");
+                   "' (supported: .json, .nff, .obj, .ply)");
 }
 
 }  // namespace whitted
