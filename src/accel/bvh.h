@@ -7,6 +7,7 @@
 #include "accel/accel_options.h"
 #include "accel/accel_stats.h"
 #include "accel/traversal_stats.h"
+#include "accel/traversal_verbs.h"
 #include "scene/geometry.h"
 
 #include <span>
@@ -28,7 +29,7 @@ struct BvhNode {
 };
 static_assert(sizeof(BvhNode) == 32);
 
-class Bvh {
+class Bvh : public TraversalVerbs<Bvh> {
  public:
   struct Config {
     int bins = 16;                  ///< SAH bins per axis (2 to 32)
@@ -46,24 +47,11 @@ class Bvh {
   /// Primitives with non-finite boxes are left out: they cannot be hit.
   void build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres);
 
-  bool intersect(const Ray& ray, Hit& hit) const {
-    return traverse<false, false>(ray, hit, nullptr);
-  }
-  bool occluded(const Ray& ray) const {
-    Hit h{ray.tmax};
-    return traverse<true, false>(ray, h, nullptr);
-  }
-  bool intersect(const Ray& ray, Hit& hit, TraversalStats& stats) const {
-    return traverse<false, true>(ray, hit, &stats);
-  }
-  bool occluded(const Ray& ray, TraversalStats& stats) const {
-    Hit h{ray.tmax};
-    return traverse<true, true>(ray, h, &stats);
-  }
   AccelStats stats() const { return stats_; }
   std::span<const BvhNode> nodes() const { return nodes_; }
 
  private:
+  friend class TraversalVerbs<Bvh>;
   template <bool kAnyHit, bool kCount>
   bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
 

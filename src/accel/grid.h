@@ -7,6 +7,7 @@
 #include "accel/accel_options.h"
 #include "accel/accel_stats.h"
 #include "accel/traversal_stats.h"
+#include "accel/traversal_verbs.h"
 #include "scene/geometry.h"
 
 #include <span>
@@ -14,7 +15,7 @@
 
 namespace whitted {
 
-class Grid {
+class Grid : public TraversalVerbs<Grid> {
  public:
   struct Config {
     /// Cells per unit length d = lambda (N / V)^(1/3), so the grid has about
@@ -29,20 +30,6 @@ class Grid {
   explicit Grid(Config config) : config_(config) {}
 
   void build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres);
-  bool intersect(const Ray& ray, Hit& hit) const {
-    return traverse<false, false>(ray, hit, nullptr);
-  }
-  bool occluded(const Ray& ray) const {
-    Hit h{ray.tmax};
-    return traverse<true, false>(ray, h, nullptr);
-  }
-  bool intersect(const Ray& ray, Hit& hit, TraversalStats& s) const {
-    return traverse<false, true>(ray, hit, &s);
-  }
-  bool occluded(const Ray& ray, TraversalStats& s) const {
-    Hit h{ray.tmax};
-    return traverse<true, true>(ray, h, &s);
-  }
   AccelStats stats() const { return stats_; }
   glm::ivec3 resolution() const { return res_; }
 
@@ -50,6 +37,7 @@ class Grid {
   int max_steps() const { return res_.x + res_.y + res_.z + 3; }
 
  private:
+  friend class TraversalVerbs<Grid>;
   template <bool kAnyHit, bool kCount>
   bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
   size_t cell_index(int x, int y, int z) const {

@@ -9,6 +9,7 @@
 #include "accel/accel_options.h"
 #include "accel/accel_stats.h"
 #include "accel/traversal_stats.h"
+#include "accel/traversal_verbs.h"
 #include "scene/geometry.h"
 
 #include <span>
@@ -16,7 +17,7 @@
 
 namespace whitted {
 
-class KdTree {
+class KdTree : public TraversalVerbs<KdTree> {
  public:
   struct Config {
     float traversal_cost = 1.f;      ///< SAH cost of a traversal step (Wald & Havran's K_T)
@@ -40,25 +41,12 @@ class KdTree {
   explicit KdTree(Config config) : config_(config) {}
 
   void build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres);
-  bool intersect(const Ray& ray, Hit& hit) const {
-    return traverse<false, false>(ray, hit, nullptr);
-  }
-  bool occluded(const Ray& ray) const {
-    Hit h{ray.tmax};
-    return traverse<true, false>(ray, h, nullptr);
-  }
-  bool intersect(const Ray& ray, Hit& hit, TraversalStats& s) const {
-    return traverse<false, true>(ray, hit, &s);
-  }
-  bool occluded(const Ray& ray, TraversalStats& s) const {
-    Hit h{ray.tmax};
-    return traverse<true, true>(ray, h, &s);
-  }
   AccelStats stats() const { return stats_; }
   std::span<const Node> nodes() const { return nodes_; }
   std::span<const uint32_t> references() const { return refs_; }
 
  private:
+  friend class TraversalVerbs<KdTree>;
   template <bool kAnyHit, bool kCount>
   bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
 

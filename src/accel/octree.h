@@ -8,6 +8,7 @@
 #include "accel/accel_options.h"
 #include "accel/accel_stats.h"
 #include "accel/traversal_stats.h"
+#include "accel/traversal_verbs.h"
 #include "scene/geometry.h"
 
 #include <span>
@@ -15,7 +16,7 @@
 
 namespace whitted {
 
-class Octree {
+class Octree : public TraversalVerbs<Octree> {
  public:
   struct Config {
     int max_leaf_size = 16;  ///< a cell with more primitives splits (while below max_depth)
@@ -41,24 +42,11 @@ class Octree {
   explicit Octree(Config config) : config_(config) {}
 
   void build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres);
-  bool intersect(const Ray& ray, Hit& hit) const {
-    return traverse<false, false>(ray, hit, nullptr);
-  }
-  bool occluded(const Ray& ray) const {
-    Hit h{ray.tmax};
-    return traverse<true, false>(ray, h, nullptr);
-  }
-  bool intersect(const Ray& ray, Hit& hit, TraversalStats& s) const {
-    return traverse<false, true>(ray, hit, &s);
-  }
-  bool occluded(const Ray& ray, TraversalStats& s) const {
-    Hit h{ray.tmax};
-    return traverse<true, true>(ray, h, &s);
-  }
   AccelStats stats() const { return stats_; }
   std::span<const Node> nodes() const { return nodes_; }
 
  private:
+  friend class TraversalVerbs<Octree>;
   template <bool kAnyHit, bool kCount>
   bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
   void split(uint32_t node, std::vector<uint32_t>& prims, std::span<const Aabb> boxes, int depth);
