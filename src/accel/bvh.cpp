@@ -19,7 +19,7 @@ bool Bvh::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   if (nodes_.empty()) return false;
   // Boxes whose entry lies within rounding of the current hit are kept, so a
   // tie at equal t (resolved by primitive id) is never culled: the same answer as list.
-  constexpr float kSlack = 1.f + 2.f * gamma(3);
+  constexpr float kSlack = kConservativeSlack;
   const PreparedRay rb(ray);
   struct Entry {
     uint32_t node;

@@ -103,7 +103,7 @@ template <bool kAnyHit, bool kCount>
 bool Grid::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   if (refs_.empty() || !is_finite(ray.dir) || !is_finite(ray.org)) return false;
   if (ray.dir == Vec3(0.f)) return false;  // no direction: nothing to walk
-  constexpr float kSlack = 1.f + 2.f * gamma(3);
+  constexpr float kSlack = kConservativeSlack;
   const PreparedRay pr(ray);
   const float t_enter = intersect_box(box_, pr, ray.tmin, hit.t * kSlack);
   if (t_enter == kInfinity) return false;

@@ -278,10 +278,7 @@ void KdTree::build(const Geometry& geometry, std::span<const Aabb> boxes,
     builder.build(std::move(events), n, box_, 0);
     stats_.sah_cost = builder.sah_;
   }
-  stats_.references = refs_.size();
-  stats_.empty_share = stats_.leaves ? stats_.empty_share / double(stats_.leaves) : 0.0;
-  stats_.avg_leaf_size = stats_.leaves ? double(refs_.size()) / double(stats_.leaves) : 0.0;
-  stats_.bytes = nodes_.size() * sizeof(Node) + refs_.size() * sizeof(uint32_t);
+  stats_.finish_leaves(refs_.size(), nodes_.size() * sizeof(Node));
   stats_.build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -289,7 +286,7 @@ void KdTree::build(const Geometry& geometry, std::span<const Aabb> boxes,
 template <bool kAnyHit, bool kCount>
 bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   if (nodes_.empty()) return false;
-  constexpr float kSlack = 1.f + 2.f * gamma(3);
+  constexpr float kSlack = kConservativeSlack;
   const PreparedRay pr(ray);
   // The scene box gives the first interval (conservative slab test).
   float tmin = intersect_box(box_, pr, ray.tmin, hit.t * kSlack);

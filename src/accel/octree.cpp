@@ -100,10 +100,7 @@ void Octree::build(const Geometry& geometry, std::span<const Aabb> boxes,
     split(0, prims, boxes, 0);
   }
   stats_.nodes = nodes_.size();
-  stats_.references = refs_.size();
-  stats_.empty_share = stats_.leaves ? stats_.empty_share / double(stats_.leaves) : 0.0;
-  stats_.avg_leaf_size = stats_.leaves ? double(refs_.size()) / double(stats_.leaves) : 0.0;
-  stats_.bytes = nodes_.size() * sizeof(Node) + refs_.size() * sizeof(uint32_t);
+  stats_.finish_leaves(refs_.size(), nodes_.size() * sizeof(Node));
   stats_.build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -111,7 +108,7 @@ void Octree::build(const Geometry& geometry, std::span<const Aabb> boxes,
 template <bool kAnyHit, bool kCount>
 bool Octree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   if (nodes_.empty()) return false;
-  constexpr float kSlack = 1.f + 2.f * gamma(3);
+  constexpr float kSlack = kConservativeSlack;
   const PreparedRay pr(ray);
   struct Entry {
     uint32_t node;

@@ -33,6 +33,11 @@ struct Aabb {
   bool finite() const { return is_finite(lo) && is_finite(hi); }
 };
 
+/// The conservative factor of pbrt-v4 and Ize (2013): a box distance computed in
+/// float can be short by rounding, so far bounds are stretched by 1 + 2 gamma(3),
+/// and traversals keep boxes whose entry lies within it of the current hit.
+inline constexpr float kConservativeSlack = 1.f + 2.f * gamma(3);
+
 /// Slab test over [tmin, tmax] (Williams et al. 2005): the signs of the
 /// reciprocal direction pick each axis' near and far planes, so -0 needs no
 /// special case. Conservative: the far distance is scaled by 1 + 2 gamma(3)
@@ -41,7 +46,6 @@ struct Aabb {
 /// unchanged, because the comparisons are written so NaN loses them.
 /// Returns the entry distance, or +inf for a miss.
 inline float intersect_box(const Aabb& b, const PreparedRay& r, float tmin, float tmax) {
-  constexpr float kFarScale = 1.f + 2.f * gamma(3);
   const Vec3& o = r.ray.org;
   const float nx = ((r.neg[0] ? b.hi.x : b.lo.x) - o.x) * r.inv_dir.x;
   const float fx = ((r.neg[0] ? b.lo.x : b.hi.x) - o.x) * r.inv_dir.x;
@@ -58,7 +62,7 @@ inline float intersect_box(const Aabb& b, const PreparedRay& r, float tmin, floa
   far = fz < far ? fz : far;
   // Scaling only the slabs' own far bounds (not the caller's tmax) keeps the
   // factor where the rounding is; far == tmax needs no slack.
-  if (far != tmax) far *= kFarScale;
+  if (far != tmax) far *= kConservativeSlack;
   return tmin <= far ? tmin : kInfinity;
 }
 
