@@ -6,6 +6,7 @@ find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
 # Debian's OpenImageIO config lists include/opencv4, which does not exist unless

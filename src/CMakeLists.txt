@@ -28,11 +28,13 @@ add_library(whitted_core STATIC
   render/optics.cpp
   render/plan.cpp
   render/renderer.cpp
+  render/texture_sampler.cpp
   render/whitted_integrator.cpp
   scene/builder.cpp
   scene/geometry.cpp
   scene/scene.cpp
   scene/shapes.cpp
+  scene/io/gltf_loader.cpp
   scene/io/json_loader.cpp
   scene/io/json_reader.cpp
   scene/io/load.cpp
@@ -44,7 +46,7 @@ target_include_directories(whitted_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(whitted_core
   PUBLIC glm::glm TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11 whitted_fp whitted_sanitizers
-  PRIVATE whitted_warnings OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader_double embree
+  PRIVATE whitted_warnings OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF embree
           Threads::Threads)
 
 add_executable(whitted app/main.cpp)

@@ -30,12 +30,15 @@ std::string sibling(const std::string& output, const std::string& suffix) {
 CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   CLI::App* cmd =
       app.add_subcommand("render", "Render a scene to an EXR (linear) or PNG (sRGB) image");
-  cmd->add_option("scene", a.scene, "Scene file (.json, .obj)")->required();
+  cmd->add_option("scene", a.scene, "Scene file (.json, .gltf, .glb, .nff, .obj, .ply)")
+      ->required();
   cmd->add_option("-o,--output", a.output, "Output image (.exr or .png)")->required();
   cmd->add_option("--width", a.width, "Image width in pixels (overrides the scene)")
       ->check(CLI::Range(1, static_cast<int>(kMaxImageDimension)));
   cmd->add_option("--height", a.height, "Image height in pixels (overrides the scene)")
       ->check(CLI::Range(1, static_cast<int>(kMaxImageDimension)));
+  cmd->add_option("--camera", a.camera,
+                  "glTF: which camera, by depth-first index (from 0) or node/camera name");
   cmd->add_option("--spp", a.spp, "Samples per pixel, stratified")->check(CLI::Range(1, kMaxSpp));
   cmd->add_option("--max-depth", a.max_depth, "Maximum ray depth (camera rays have depth 1)")
       ->check(CLI::Range(0, kMaxDepth));
@@ -87,7 +90,9 @@ int run_render(const RenderArgs& a) {
     parse_accelerator_list(a.versus);
   }
 
-  Scene scene = load_scene(a.scene);
+  LoadOptions load_options;
+  load_options.camera = a.camera;
+  Scene scene = load_scene(a.scene, load_options);
   for (const std::string& w : scene.warnings.messages)
     std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (a.width > 0) scene.image.width = a.width;

@@ -18,6 +18,7 @@ struct RenderArgs {
   std::string aov;                      ///< comma-separated AOV names (today: cost)
   std::string versus;                   ///< with --aov cost: the structure to subtract
   std::string stats_path;
+  std::string camera;                                  ///< glTF: camera index or name
   int width = 0, height = 0, spp = 0, max_depth = -1;  ///< 0 / -1: keep the scene's
   double min_contribution = -1.0;
   int threads = 0;

@@ -13,6 +13,8 @@ class MediumStack {
   static constexpr int kCapacity = 8;
 
   float current_ior() const { return size_ ? ior_[size_ - 1] : 1.f; }
+  /// The material of the innermost medium (for absorption), or 0 (the default) outside.
+  uint32_t current_material() const { return size_ ? material_[size_ - 1] : 0; }
   int size() const { return size_; }
 
   /// The index inside `object` if the ray is in it, else `fallback`.
@@ -22,17 +24,19 @@ class MediumStack {
     return fallback;
   }
 
-  MediumStack entered(uint32_t object, float ior) const {
+  MediumStack entered(uint32_t object, float ior, uint32_t material = 0) const {
     MediumStack s = *this;
     if (s.size_ == kCapacity) {  // deeper nesting than we track: forget the outermost
       for (int i = 1; i < kCapacity; ++i) {
         s.object_[i - 1] = s.object_[i];
         s.ior_[i - 1] = s.ior_[i];
+        s.material_[i - 1] = s.material_[i];
       }
       --s.size_;
     }
     s.object_[s.size_] = object;
     s.ior_[s.size_] = ior;
+    s.material_[s.size_] = material;
     ++s.size_;
     return s;
   }
@@ -44,6 +48,7 @@ class MediumStack {
       for (int k = i + 1; k < s.size_; ++k) {
         s.object_[k - 1] = s.object_[k];
         s.ior_[k - 1] = s.ior_[k];
+        s.material_[k - 1] = s.material_[k];
       }
       --s.size_;
       break;
@@ -54,6 +59,7 @@ class MediumStack {
  private:
   uint32_t object_[kCapacity] = {};
   float ior_[kCapacity] = {};
+  uint32_t material_[kCapacity] = {};
   int size_ = 0;
 };
 

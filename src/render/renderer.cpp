@@ -30,10 +30,18 @@ void set_denormal_modes() {
 
 template <bool kCount>
 void render_tiles(const Scene& scene, const RenderOptions& options,
-                  const SceneIntersector& intersector, RenderResult& result) {
+                  const SceneIntersector& intersector, const TextureSampler* textures,
+                  RenderResult& result) {
   const int w = scene.image.width, h = scene.image.height;
-  const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan);
   const PixelSampler sampler(scene.settings.spp, options.seed);
+  // One sample's share of the pixel: the ray cone that picks texture MIP levels.
+  const float per_sample = 1.f / std::sqrt(static_cast<float>(sampler.spp()));
+  const float spread =
+      scene.camera.type == CameraType::kPerspective
+          ? 2.f * std::tan(static_cast<float>(scene.camera.fov_y_deg * kPi / 360.0)) / h *
+                per_sample
+          : scene.camera.ortho_height / h * per_sample;
+  const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan, textures, spread);
   const int ts = options.tile_size;
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
   const int tiles = tiles_x * tiles_y;
@@ -76,6 +84,10 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   const int w = scene.image.width, h = scene.image.height;
   RenderResult result{Film(w, h), {}, {}, make_plan(scene, options.accel), {}, 0.0, 0.0};
 
+  // Textures are opened only for scenes that use them, before any work is done.
+  std::unique_ptr<TextureSampler> textures;
+  if (!scene.textures.empty()) textures = std::make_unique<TextureSampler>(scene);
+
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   auto t0 = std::chrono::steady_clock::now();
   SceneIntersector intersector(scene.geometry, Accelerator{});
@@ -91,9 +103,9 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
     if (options.cost)
-      render_tiles<true>(scene, options, intersector, result);
+      render_tiles<true>(scene, options, intersector, textures.get(), result);
     else
-      render_tiles<false>(scene, options, intersector, result);
+      render_tiles<false>(scene, options, intersector, textures.get(), result);
   });
   result.render_s = seconds_since(t0);
   return result;

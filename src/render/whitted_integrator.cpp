@@ -25,7 +25,10 @@ Color light_arriving(const Light& light, Vec3 p, Vec3& to_light, float& dist) {
     float cos_theta = glm::dot(-to_light, light.direction);
     float lo = light.cos_outer, hi = light.cos_inner;
     float s;
-    if (hi <= lo) {
+    if (light.spot_falloff == SpotFalloff::kLinearSquared) {
+      float x = std::clamp((cos_theta - lo) / std::max(1e-3f, hi - lo), 0.f, 1.f);
+      s = x * x;
+    } else if (hi <= lo) {
       s = cos_theta >= lo ? 1.f : 0.f;
     } else {
       float x = std::clamp((cos_theta - lo) / (hi - lo), 0.f, 1.f);
@@ -33,10 +36,39 @@ Color light_arriving(const Light& light, Vec3 p, Vec3& to_light, float& dist) {
     }
     L *= s;
   }
+  if (light.range < kInfinity) {
+    const float q = dist / light.range;
+    L *= std::clamp(1.f - q * q * q * q, 0.f, 1.f);
+  }
   return L;
 }
 
 }  // namespace
+
+template <bool kCount>
+WhittedIntegrator<kCount>::WhittedIntegrator(const Scene& scene,
+                                             const SceneIntersector& intersector,
+                                             const RenderPlan& plan, const TextureSampler* textures,
+                                             float pixel_spread)
+    : scene_(scene), intersector_(intersector), plan_(plan), textures_(textures) {
+  if (scene.camera.type == CameraType::kPerspective)
+    cone_angle_ = pixel_spread;
+  else
+    cone_width_ = pixel_spread;
+}
+
+template <bool kCount>
+Color WhittedIntegrator<kCount>::texture_at(const Material& m, const Ray& ray, const Hit& hit,
+                                            const SurfaceInfo& s, float travelled) const {
+  const TexCoord tc = intersector_.geometry().texcoord(hit, s);
+  const float length = travelled + hit.t * glm::length(ray.dir);
+  // The cone's cross-section, stretched by the slant of the surface (capped at 8x).
+  const float cos_theta = std::abs(glm::dot(glm::normalize(ray.dir), s.n_outward));
+  const float footprint = (cone_width_ + cone_angle_ * length) / std::max(cos_theta, 0.125f);
+  const DVec3 world = DVec3(s.p) + scene_.origin;
+  return textures_->lookup(static_cast<uint32_t>(m.diffuse_texture), tc.uv,
+                           footprint * tc.uv_per_length, world);
+}
 
 template <bool kCount>
 Color WhittedIntegrator<kCount>::trace_camera(const Ray& ray, TraceContext& ctx) const {
@@ -44,15 +76,25 @@ Color WhittedIntegrator<kCount>::trace_camera(const Ray& ray, TraceContext& ctx)
   Hit hit{ray.tmax};
   if (!intersect(ray, hit, ctx)) return scene_.settings.background;
   ++ctx.counters.camera_hits;
-  return shade(ray, hit, 1, Color(1.f), MediumStack{}, ctx);
+  return shade(ray, hit, 1, Color(1.f), 0.f, MediumStack{}, ctx);
 }
 
 template <bool kCount>
-Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight,
+Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, float travelled,
                                        const MediumStack& media, TraceContext& ctx) const {
   Hit hit{ray.tmax};
-  if (!intersect(ray, hit, ctx)) return scene_.settings.background;
-  return shade(ray, hit, depth, weight, media, ctx);
+  const bool found = intersect(ray, hit, ctx);
+  // Inside an absorbing medium the segment to the next surface is attenuated (Beer-Lambert).
+  Color absorbed(1.f);
+  if (media.size() > 0) {
+    const Color sigma = scene_.materials[media.current_material()].absorption;
+    if (max_component(sigma) > 0.f) {
+      if (!found) return Color(0.f);  // an open mesh: the ray never leaves the medium
+      absorbed = glm::exp(-sigma * (hit.t * glm::length(ray.dir)));
+    }
+  }
+  if (!found) return scene_.settings.background;
+  return absorbed * shade(ray, hit, depth, weight * absorbed, travelled, media, ctx);
 }
 
 template <bool kCount>
@@ -81,27 +123,34 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
 
 template <bool kCount>
 void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k,
-                                      Color weight, const MediumStack& media, TraceContext& ctx,
-                                      Color& out) const {
+                                      Color weight, float travelled, const MediumStack& media,
+                                      TraceContext& ctx, Color& out) const {
   if (!(max_component(k) > 0.f)) return;
   const Color w = weight * k;
   if (max_component(w) < scene_.settings.min_contribution) return;
   ctx.counters.count(kind);
-  out += k * trace(Ray{origin, dir, 0.f, kInfinity}, depth + 1, w, media, ctx);
+  out += k * trace(Ray{origin, dir, 0.f, kInfinity}, depth + 1, w, travelled, media, ctx);
 }
 
 template <bool kCount>
 Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth, Color weight,
-                                       const MediumStack& media, TraceContext& ctx) const {
+                                       float travelled, const MediumStack& media,
+                                       TraceContext& ctx) const {
   const SurfaceInfo s = intersector_.geometry().surface(ray, hit);
   const Material& m = scene_.materials[s.material];
+  Color kd = m.diffuse, ka = m.ambient;
+  if (m.diffuse_texture >= 0 && textures_) {
+    const Color tex = texture_at(m, ray, hit, s, travelled);
+    kd *= tex;
+    ka *= tex;
+  }
   const Vec3 wo = -glm::normalize(ray.dir);
   const bool entering = glm::dot(ray.dir, s.n_outward) < 0.f;
   // Both normals face the incoming ray: planes and triangles are two-sided.
   const Vec3 n = entering ? s.n_outward : -s.n_outward;
   const Vec3 ns = entering ? s.n_shading : -s.n_shading;
 
-  Color c = m.ambient * scene_.settings.ambient;
+  Color c = ka * scene_.settings.ambient;
 
   if (plan_.shadow_rays) {
     for (const Light& light : scene_.lights) {
@@ -124,21 +173,34 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
                           : glm::dot(reflect(l, ns), wo);
         spec = cos_s > 0.f ? std::pow(cos_s, m.shininess) : 0.f;
       }
-      c += T * L * (m.diffuse * ndl + m.specular * spec);
+      c += T * L * (kd * ndl + m.specular * spec);
     }
   }
 
   if (depth >= scene_.settings.max_depth) return c;
+  const float next_travelled = travelled + hit.t * glm::length(ray.dir);
   Color kr = m.reflective;
   Color kt = m.transmissive;
-  if (plan_.refraction && m.is_transmissive()) {
+  if (plan_.refraction && m.is_transmissive() && m.thin_walled) {
+    // A thin wall: straight through, no medium entered, Fresnel on the way.
+    const Vec3 t = -wo;
+    if (m.fresnel) {
+      const float F = fresnel_dielectric(std::abs(glm::dot(wo, ns)), 1.f / m.ior);
+      kr += kt * F;
+      kt *= 1.f - F;
+    }
+    if (max_component(kt) > 0.f) {
+      Vec3 o = offset_ray_origin(s.p, s.p_error, n, t);
+      spawn(o, t, RayKind::kRefraction, depth, kt, weight, next_travelled, media, ctx, c);
+    }
+  } else if (plan_.refraction && m.is_transmissive()) {
     // Indices on either side from the media stack; leaving pops this object.
     float n1, n2;
     MediumStack next;
     if (entering) {
       n1 = media.current_ior();
       n2 = m.ior;
-      next = media.entered(s.object, m.ior);
+      next = media.entered(s.object, m.ior, s.material);
     } else {
       n1 = media.ior_of(s.object, m.ior);
       next = media.left(s.object);
@@ -157,14 +219,14 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
     }
     if (max_component(kt) > 0.f) {
       Vec3 o = offset_ray_origin(s.p, s.p_error, n, *t);
-      spawn(o, *t, RayKind::kRefraction, depth, kt, weight, next, ctx, c);
+      spawn(o, *t, RayKind::kRefraction, depth, kt, weight, next_travelled, next, ctx, c);
     }
   }
   if (max_component(kr) > 0.f) {
     Vec3 r = reflect(wo, ns);
     if (glm::dot(r, n) <= 0.f) r = reflect(wo, n);  // a shading normal must not send it inside
     Vec3 o = offset_ray_origin(s.p, s.p_error, n, r);
-    spawn(o, r, RayKind::kReflection, depth, kr, weight, media, ctx, c);
+    spawn(o, r, RayKind::kReflection, depth, kr, weight, next_travelled, media, ctx, c);
   }
   return c;
 }

@@ -8,6 +8,7 @@
 #include "render/medium_stack.h"
 #include "render/plan.h"
 #include "render/ray_counters.h"
+#include "render/texture_sampler.h"
 #include "scene/scene.h"
 
 namespace whitted {
@@ -24,8 +25,11 @@ struct TraceContext {
 template <bool kCount>
 class WhittedIntegrator {
  public:
-  WhittedIntegrator(const Scene& scene, const SceneIntersector& intersector, const RenderPlan& plan)
-      : scene_(scene), intersector_(intersector), plan_(plan) {}
+  /// `textures` may be null when the scene has none; `pixel_spread` is the
+  /// angle (perspective) or width (orthographic) one sample covers, which sizes
+  /// the ray cone that picks texture MIP levels.
+  WhittedIntegrator(const Scene& scene, const SceneIntersector& intersector, const RenderPlan& plan,
+                    const TextureSampler* textures = nullptr, float pixel_spread = 0.f);
 
   /// Radiance along a camera ray (depth 1, weight 1, in air).
   Color trace_camera(const Ray& ray, TraceContext& ctx) const;
@@ -43,18 +47,25 @@ class WhittedIntegrator {
     else
       return intersector_.occluded(ray);
   }
-  Color trace(const Ray& ray, int depth, Color weight, const MediumStack& media,
+  /// `travelled`: path length from the camera to ray.org (for the ray cone).
+  Color trace(const Ray& ray, int depth, Color weight, float travelled, const MediumStack& media,
               TraceContext& ctx) const;
-  Color shade(const Ray& ray, const Hit& hit, int depth, Color weight, const MediumStack& media,
-              TraceContext& ctx) const;
+  Color shade(const Ray& ray, const Hit& hit, int depth, Color weight, float travelled,
+              const MediumStack& media, TraceContext& ctx) const;
+  /// The material's diffuse texture at a hit, sampled over the ray cone's footprint.
+  Color texture_at(const Material& m, const Ray& ray, const Hit& hit, const SurfaceInfo& s,
+                   float travelled) const;
   /// Fraction of the light that reaches `origin` along `dir` within `dist`.
   Color transmittance(Vec3 origin, Vec3 dir, float dist, TraceContext& ctx) const;
-  void spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight,
+  void spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight, float travelled,
              const MediumStack& media, TraceContext& ctx, Color& out) const;
 
   const Scene& scene_;
   const SceneIntersector& intersector_;
   const RenderPlan& plan_;
+  const TextureSampler* textures_;
+  float cone_angle_ = 0.f;  ///< perspective: footprint grows by this per unit of path
+  float cone_width_ = 0.f;  ///< orthographic: constant footprint
 };
 
 }  // namespace whitted

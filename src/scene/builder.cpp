@@ -18,8 +18,14 @@ uint32_t SceneBuilder::new_object() {
   return scene_.object_count++;
 }
 
+uint32_t SceneBuilder::add_texture(Texture t) {
+  scene_.textures.push_back(std::move(t));
+  return static_cast<uint32_t>(scene_.textures.size() - 1);
+}
+
 void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
-                            std::span<const DVec3> normals, std::span<const uint32_t> materials) {
+                            std::span<const DVec3> normals, std::span<const Vec2> uvs,
+                            std::span<const uint32_t> materials) {
   Geometry& g = scene_.geometry;
   const uint32_t base = static_cast<uint32_t>(positions_.size());
   const uint32_t object = new_object();
@@ -30,6 +36,13 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
     normals_.insert(normals_.end(), normals.begin(), normals.end());
   } else if (any_normals_) {
     normals_.resize(positions_.size(), DVec3(0.0));
+  }
+  if (!uvs.empty() || !uvs_.empty()) {
+    uvs_.resize(base, Vec2(0.f));
+    if (uvs.empty())
+      uvs_.resize(positions_.size(), Vec2(0.f));
+    else
+      uvs_.insert(uvs_.end(), uvs.begin(), uvs.end());
   }
   for (size_t i = 0; i < indices.size(); ++i) {
     const glm::uvec3 t = indices[i];
@@ -144,6 +157,10 @@ Scene SceneBuilder::finish() {
       double len = glm::length(normals_[i]);
       g.vertex_normals[i] = len > 0 ? Vec3(normals_[i] / len) : Vec3(0.f);
     }
+  }
+  if (!uvs_.empty()) {
+    uvs_.resize(positions_.size(), Vec2(0.f));
+    g.vertex_uvs = uvs_;
   }
   g.sphere_centre.resize(sphere_centres_.size());
   for (size_t i = 0; i < sphere_centres_.size(); ++i)

@@ -34,10 +34,16 @@ class SceneBuilder {
   uint32_t add_material(Material m);
   uint32_t new_object();
 
-  /// Triangles in world space, one object; `normals` empty or one per position;
-  /// `materials` one for all triangles or one per triangle.
+  /// Triangles in world space, one object; `normals` and `uvs` empty or one per
+  /// position; `materials` one for all triangles or one per triangle.
   void add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
-                std::span<const DVec3> normals, std::span<const uint32_t> materials);
+                std::span<const DVec3> normals, std::span<const Vec2> uvs,
+                std::span<const uint32_t> materials);
+  void add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
+                std::span<const DVec3> normals, std::span<const uint32_t> materials) {
+    add_mesh(positions, indices, normals, {}, materials);
+  }
+  uint32_t add_texture(Texture t);
   void add_sphere(DVec3 centre, double radius, uint32_t material);
   /// A quadric given in its local frame; unbounded when the clip box is infinite.
   void add_quadric(const std::array<double, 10>& coef, const DMat4& local_to_world, DVec3 clip_lo,
@@ -69,6 +75,7 @@ class SceneBuilder {
   // Double-precision staging, rebased in finish().
   std::vector<DVec3> positions_, normals_;
   bool any_normals_ = false;
+  std::vector<Vec2> uvs_;  ///< empty until a mesh brings coordinates
   std::vector<DVec3> sphere_centres_;
   struct StagedQuadric {
     std::array<double, 10> coef;

@@ -168,4 +168,66 @@ SurfaceInfo Geometry::surface(const Ray& ray, const Hit& hit) const {
   return s;
 }
 
+namespace {
+
+TexCoord lat_long(Vec3 p, Vec3 centre, float radius) {
+  const Vec3 d = p - centre;
+  const float len = glm::length(d);
+  if (!(len > 0.f)) return {};
+  const Vec3 u = d / len;
+  const float phi = std::atan2(u.x, u.z);  // about +y, seam at -z
+  const float theta = std::acos(std::clamp(u.y, -1.f, 1.f));
+  TexCoord t;
+  t.uv = {0.5f + phi / (2.f * kPi), 1.f - theta / kPi};
+  // u spans 2 pi r, v spans pi r: their geometric mean.
+  t.uv_per_length = 1.f / (kPi * std::sqrt(2.f) * std::max(radius, 1e-30f));
+  return t;
+}
+
+}  // namespace
+
+TexCoord Geometry::texcoord(const Hit& hit, const SurfaceInfo& s) const {
+  const uint32_t prim = hit.prim;
+  switch (kind(prim)) {
+    case PrimKind::kTriangle: {
+      const glm::uvec3 v = tri_indices[prim];
+      const float b0 = 1.f - hit.b1 - hit.b2;
+      Vec2 t0{0.f, 0.f}, t1{1.f, 0.f}, t2{0.f, 1.f};
+      if (!vertex_uvs.empty()) {
+        t0 = vertex_uvs[v.x];
+        t1 = vertex_uvs[v.y];
+        t2 = vertex_uvs[v.z];
+      }
+      TexCoord t;
+      t.uv = b0 * t0 + hit.b1 * t1 + hit.b2 * t2;
+      const Vec3 p0 = positions[v.x], p1 = positions[v.y], p2 = positions[v.z];
+      const float area_world = glm::length(glm::cross(p1 - p0, p2 - p0));
+      const Vec2 e1 = t1 - t0, e2 = t2 - t0;
+      const float area_uv = std::abs(e1.x * e2.y - e1.y * e2.x);
+      t.uv_per_length = area_world > 0.f ? std::sqrt(area_uv / area_world) : 0.f;
+      return t;
+    }
+    case PrimKind::kSphere: {
+      const uint32_t i = prim - sphere_begin();
+      return lat_long(s.p, sphere_centre[i], sphere_radius[i]);
+    }
+    case PrimKind::kQuadric: {
+      const Aabb& box = quadric_box[prim - quadric_begin()];
+      return lat_long(s.p, box.centre(), 0.5f * glm::length(box.hi - box.lo));
+    }
+    case PrimKind::kPlane: {
+      const uint32_t i = prim - plane_begin();
+      const Vec3 n = plane_normal[i];
+      const Vec3 axis = std::abs(n.y) < 0.9f ? Vec3(0.f, 1.f, 0.f) : Vec3(0.f, 0.f, 1.f);
+      const Vec3 t1 = glm::normalize(glm::cross(axis, n));
+      const Vec3 t2 = glm::cross(n, t1);
+      const Vec3 d = s.p - plane_point[i];
+      return {Vec2(glm::dot(d, t1), glm::dot(d, t2)), 1.f};
+    }
+    case PrimKind::kUnboundedQuadric:
+      break;
+  }
+  return {};
+}
+
 }  // namespace whitted

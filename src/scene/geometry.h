@@ -25,6 +25,11 @@ struct SurfaceInfo {
   uint32_t object;
 };
 
+struct TexCoord {
+  Vec2 uv{0.f};
+  float uv_per_length = 0.f;  ///< how fast uv changes per unit of surface length (for filtering)
+};
+
 enum class PrimKind : uint8_t { kTriangle, kSphere, kQuadric, kPlane, kUnboundedQuadric };
 
 class Geometry {
@@ -32,6 +37,7 @@ class Geometry {
   // Triangles: shared vertex arrays, one index triple per triangle.
   std::vector<Vec3> positions;
   std::vector<Vec3> vertex_normals;  ///< empty, or one per position (zero: use the face normal)
+  std::vector<Vec2> vertex_uvs;      ///< empty, or one per position
   std::vector<glm::uvec3> tri_indices;
   std::vector<uint32_t> tri_material, tri_object;
   // Spheres.
@@ -81,6 +87,11 @@ class Geometry {
   bool intersect_unbounded(const Ray& ray, Hit& hit) const;
 
   SurfaceInfo surface(const Ray& ray, const Hit& hit) const;
+  /// Texture coordinates at a hit, computed only for textured materials:
+  /// triangles interpolate their vertices' (barycentric coordinates without
+  /// them), spheres and bounded quadrics map latitude-longitude about their
+  /// centre, planes project onto a tangent frame in world units.
+  TexCoord texcoord(const Hit& hit, const SurfaceInfo& s) const;
   uint32_t material_of(uint32_t prim) const;
 };
 

@@ -12,5 +12,7 @@ inline constexpr int64_t kMaxImagePixels = int64_t{1} << 28;
 inline constexpr int kMaxSpp = 1 << 16;
 inline constexpr int kMaxDepth = 256;
 inline constexpr int kMaxIncludeDepth = 32;
+/// Elements in one glTF accessor: 2^28 vertices is far past any mesh we can hold.
+inline constexpr int64_t kMaxGltfElements = int64_t{1} << 28;
 
 }  // namespace whitted

@@ -6,6 +6,7 @@
 #include "scene/camera.h"
 #include "scene/geometry.h"
 #include "scene/material.h"
+#include "scene/texture.h"
 
 #include <string>
 #include <vector>
@@ -30,6 +31,7 @@ struct Scene {
   std::string path;
   Geometry geometry;
   std::vector<Material> materials;  ///< index 0 is the default grey
+  std::vector<Texture> textures;
   std::vector<Light> lights;
   Camera camera;
   RenderSettings settings;

@@ -1,5 +1,6 @@
 #include "scene/io/json_loader.h"
 
+#include "scene/io/gltf_loader.h"
 #include "scene/io/json_reader.h"
 #include "scene/io/load.h"
 #include "scene/io/nff_loader.h"
@@ -132,7 +133,7 @@ class JsonSceneLoader {
       const Json& m = it.value();
       r_.expect_object(m, mp,
                        {"ambient", "diffuse", "specular", "shininess", "reflective", "transmissive",
-                        "ior", "fresnel", "specular_model"});
+                        "ior", "fresnel", "specular_model", "diffuse_texture", "diffuse_checker"});
       Material mat = default_material();
       mat.name = it.key();
       if (const Json* v = JsonReader::find(m, "diffuse"))
@@ -161,8 +162,113 @@ class JsonSceneLoader {
         else
           r_.fail(mp + "/specular_model", "expected 'phong' or 'blinn', got '" + s + "'");
       }
+      const Json* tex = JsonReader::find(m, "diffuse_texture");
+      const Json* chk = JsonReader::find(m, "diffuse_checker");
+      if (tex && chk)
+        r_.fail(mp, "a material takes 'diffuse_texture' or 'diffuse_checker', not both");
+      if (tex)
+        mat.diffuse_texture = static_cast<int32_t>(image_texture(*tex, mp + "/diffuse_texture"));
+      if (chk) mat.diffuse_texture = static_cast<int32_t>(checker(*chk, mp + "/diffuse_checker"));
       material_ids_[it.key()] = b_.add_material(std::move(mat));
     }
+  }
+
+  /// "file.png", or {"file", "wrap", "filter", "mipmap", "uv_scale", "uv_offset", "uv_rotate_deg"}.
+  uint32_t image_texture(const Json& j, const Ptr& p) {
+    Texture t;
+    t.referenced_by = path_ + " " + p;
+    const Json* file = &j;
+    if (j.is_object()) {
+      r_.expect_object(
+          j, p, {"file", "wrap", "filter", "mipmap", "uv_scale", "uv_offset", "uv_rotate_deg"});
+      file = JsonReader::find(j, "file");
+      if (!file) r_.fail(p, "missing required key 'file'");
+      if (const Json* w = JsonReader::find(j, "wrap")) {
+        std::string v = r_.string(*w, p + "/wrap");
+        if (v == "repeat")
+          t.wrap_s = t.wrap_t = TextureWrap::kRepeat;
+        else if (v == "clamp")
+          t.wrap_s = t.wrap_t = TextureWrap::kClamp;
+        else if (v == "mirror")
+          t.wrap_s = t.wrap_t = TextureWrap::kMirror;
+        else
+          r_.fail(p + "/wrap", "expected 'repeat', 'clamp' or 'mirror', got '" + v + "'");
+      }
+      if (const Json* f = JsonReader::find(j, "filter")) {
+        std::string v = r_.string(*f, p + "/filter");
+        if (v == "nearest")
+          t.filter = TextureFilter::kNearest;
+        else if (v == "linear")
+          t.filter = TextureFilter::kLinear;
+        else if (v == "cubic")
+          t.filter = TextureFilter::kCubic;
+        else
+          r_.fail(p + "/filter", "expected 'nearest', 'linear' or 'cubic', got '" + v + "'");
+      }
+      if (const Json* m = JsonReader::find(j, "mipmap")) t.mipmap = r_.boolean(*m, p + "/mipmap");
+      t.uv_matrix = uv_transform(j, p);
+    }
+    const std::string name = r_.string(*file, j.is_object() ? p + "/file" : p);
+    t.file = resolve_relative(path_, name);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(t.file, ec))
+      r_.fail(j.is_object() ? p + "/file" : p, "texture '" + t.file + "' does not exist");
+    return b_.add_texture(std::move(t));
+  }
+
+  /// {"colors": [a, b], "size": s, "space": "world" | "uv", plus the uv transform}.
+  uint32_t checker(const Json& j, const Ptr& p) {
+    r_.expect_object(j, p, {"colors", "size", "space", "uv_scale", "uv_offset", "uv_rotate_deg"});
+    Texture t;
+    t.kind = TextureKind::kChecker;
+    t.referenced_by = path_ + " " + p;
+    if (const Json* c = JsonReader::find(j, "colors")) {
+      r_.expect_array(*c, p + "/colors");
+      if (c->size() != 2) r_.fail(p + "/colors", "expected two colours");
+      t.checker_a = r_.color_or_number((*c)[0], p + "/colors/0");
+      t.checker_b = r_.color_or_number((*c)[1], p + "/colors/1");
+    }
+    if (const Json* v = JsonReader::find(j, "size"))
+      t.checker_size = static_cast<float>(r_.positive(*v, p + "/size"));
+    if (const Json* v = JsonReader::find(j, "space")) {
+      std::string sp = r_.string(*v, p + "/space");
+      if (sp == "world")
+        t.checker_space = CheckerSpace::kWorld;
+      else if (sp == "uv")
+        t.checker_space = CheckerSpace::kUv;
+      else
+        r_.fail(p + "/space", "expected 'world' or 'uv', got '" + sp + "'");
+    }
+    t.uv_matrix = uv_transform(j, p);
+    return b_.add_texture(std::move(t));
+  }
+
+  /// uv' = translate(offset) * rotate(deg) * scale(s) * uv.
+  glm::mat3 uv_transform(const Json& j, const Ptr& p) const {
+    Vec2 scale(1.f), offset(0.f);
+    float deg = 0.f;
+    auto pair = [&](const char* key, Vec2& out) {
+      if (const Json* v = JsonReader::find(j, key)) {
+        const Ptr kp = JsonReader::child(p, key);
+        if (v->is_number()) {
+          out = Vec2(static_cast<float>(r_.number(*v, kp)));
+          return;
+        }
+        r_.expect_array(*v, kp);
+        if (v->size() != 2) r_.fail(kp, "expected [u, v]");
+        out = Vec2(static_cast<float>(r_.number((*v)[0], kp + "/0")),
+                   static_cast<float>(r_.number((*v)[1], kp + "/1")));
+      }
+    };
+    pair("uv_scale", scale);
+    pair("uv_offset", offset);
+    if (const Json* v = JsonReader::find(j, "uv_rotate_deg"))
+      deg = static_cast<float>(r_.number(*v, p + "/uv_rotate_deg"));
+    const float a = static_cast<float>(deg * kPi / 180.0), c = std::cos(a), s = std::sin(a);
+    const glm::mat3 T(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+    const glm::mat3 R(c, s, 0, -s, c, 0, 0, 0, 1);
+    const glm::mat3 S(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+    return T * R * S;
   }
 
   void lights(const Json& j, const Ptr& p, const DMat4& xf) {
@@ -430,7 +536,8 @@ class JsonSceneLoader {
   }
 
   void add_mesh_data(const std::vector<DVec3>& pos, std::vector<glm::uvec3> idx,
-                     std::vector<DVec3> normals, const DMat4& xf, uint32_t m) {
+                     std::vector<DVec3> normals, const DMat4& xf, uint32_t m,
+                     const std::vector<Vec2>& uvs = {}) {
     std::vector<DVec3> world(pos.size());
     for (size_t i = 0; i < pos.size(); ++i) world[i] = DVec3(xf * glm::dvec4(pos[i], 1.0));
     const DMat3 nxf = glm::transpose(glm::inverse(DMat3(xf)));
@@ -439,15 +546,15 @@ class JsonSceneLoader {
     if (glm::determinant(DMat3(xf)) < 0)
       for (glm::uvec3& t : idx) std::swap(t.y, t.z);
     const uint32_t mats[1] = {m};
-    b_.add_mesh(world, idx, normals, mats);
+    b_.add_mesh(world, idx, normals, uvs, mats);
   }
 
   void mesh(const Json& o, const Ptr& p, const DMat4& parent) {
-    r_.expect_object(o, p,
-                     {"type", "positions", "indices", "normals", "file", "material", "transform"});
+    r_.expect_object(
+        o, p, {"type", "positions", "indices", "normals", "uvs", "file", "material", "transform"});
     const Json* file = JsonReader::find(o, "file");
     const bool has_inline = JsonReader::find(o, "positions") || JsonReader::find(o, "indices") ||
-                            JsonReader::find(o, "normals");
+                            JsonReader::find(o, "normals") || JsonReader::find(o, "uvs");
     const DMat4 xf = transform(o, p, parent);
     if (file) {
       if (has_inline)
@@ -462,7 +569,8 @@ class JsonSceneLoader {
       else if (ext == ".ply")
         load_ply_mesh(b_, resolved, xf, m);
       else
-        r_.fail(p + "/file", "unsupported mesh format '" + ext + "' (supported: .obj, .ply)");
+        r_.fail(p + "/file", "unsupported mesh format '" + ext +
+                                 "' (supported: .obj, .ply; include glTF with 'include')");
       return;
     }
     const Json* pj = JsonReader::find(o, "positions");
@@ -492,7 +600,17 @@ class JsonSceneLoader {
         for (int k = 0; k < 3; ++k)
           normals[i][k] = r_.number((*nj)[3 * i + k], JsonReader::child(p + "/normals", 3 * i + k));
     }
-    add_mesh_data(pos, std::move(idx), std::move(normals), xf, material_ref(o, p));
+    std::vector<Vec2> uvs;
+    if (const Json* uj = JsonReader::find(o, "uvs")) {
+      r_.expect_array(*uj, p + "/uvs");
+      if (uj->size() != 2 * nv) r_.fail(p + "/uvs", "expected one u,v pair per position");
+      uvs.resize(nv);
+      for (size_t i = 0; i < nv; ++i)
+        for (int k = 0; k < 2; ++k)
+          uvs[i][k] = static_cast<float>(
+              r_.number((*uj)[2 * i + k], JsonReader::child(p + "/uvs", 2 * i + k)));
+    }
+    add_mesh_data(pos, std::move(idx), std::move(normals), xf, material_ref(o, p), uvs);
   }
 
   void include(const Json& o, const Ptr& p, const DMat4& parent) {
@@ -519,9 +637,13 @@ class JsonSceneLoader {
       load_ply_mesh(b_, resolved, xf, std::nullopt);
     } else if (ext == ".nff") {
       load_nff(b_, resolved, xf, false);
+    } else if (ext == ".gltf" || ext == ".glb") {
+      GltfOptions g;
+      g.top_level = false;
+      load_gltf(b_, resolved, xf, g);
     } else {
-      r_.fail(p + "/file",
-              "unsupported include format '" + ext + "' (supported: .json, .nff, .obj, .ply)");
+      r_.fail(p + "/file", "unsupported include format '" + ext +
+                               "' (supported: .json, .gltf, .glb, .nff, .obj, .ply)");
     }
   }
 };

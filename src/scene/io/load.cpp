@@ -1,5 +1,6 @@
 #include "scene/io/load.h"
 
+#include "scene/io/gltf_loader.h"
 #include "scene/io/json_loader.h"
 #include "scene/io/nff_loader.h"
 #include "scene/io/obj_loader.h"
@@ -37,9 +38,17 @@ std::string resolve_relative(const std::string& from, const std::string& name) {
   return (std::filesystem::path(from).parent_path() / p).lexically_normal().string();
 }
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path, const LoadOptions& options) {
   const std::string ext = file_extension(path);
   SceneBuilder builder(path);
+  if (!options.camera.empty() && ext != ".gltf" && ext != ".glb")
+    throw InputError(path + ": --camera selects among glTF cameras; this file has one camera");
+  if (ext == ".gltf" || ext == ".glb") {
+    GltfOptions g;
+    g.camera = options.camera;
+    load_gltf(builder, path, DMat4(1.0), g);
+    return builder.finish();
+  }
   if (ext == ".json") {
     std::vector<std::string> stack;
     load_json_scene(builder, path, DMat4(1.0), stack);
@@ -63,7 +72,7 @@ Scene load_scene(const std::string& path) {
     return builder.finish();
   }
   throw InputError(path + ": unsupported scene format '" + ext +
-                   "' (supported: .json, .nff, .obj, .ply)");
+                   "' (supported: .json, .gltf, .glb, .nff, .obj, .ply)");
 }
 
 }  // namespace whitted

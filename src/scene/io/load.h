@@ -7,8 +7,13 @@
 
 namespace whitted {
 
+struct LoadOptions {
+  /// glTF: which camera ("" the first, a depth-first index, or a node or camera name).
+  std::string camera;
+};
+
 /// Throws InputError (naming the file) for a missing, unreadable or invalid file.
-Scene load_scene(const std::string& path);
+Scene load_scene(const std::string& path, const LoadOptions& options = {});
 
 /// Reads a whole file, or throws InputError naming it.
 std::string read_file(const std::string& path);

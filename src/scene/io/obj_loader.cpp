@@ -2,6 +2,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -60,6 +61,25 @@ void check_vertex_numbers(const std::string& path) {
   }
 }
 
+/// map_Kd with its -s (scale), -o (offset) and -clamp options.
+Texture map_kd(const tinyobj::material_t& m, const std::string& dir, const std::string& obj) {
+  Texture t;
+  std::string name = m.diffuse_texname;
+  std::replace(name.begin(), name.end(), '\\', '/');  // files written on Windows
+  t.file = (std::filesystem::path(dir) / name).lexically_normal().string();
+  t.referenced_by = obj + " material '" + m.name + "' map_Kd";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(t.file, ec))
+    throw InputError(obj + ": material '" + m.name + "': map_Kd '" + t.file + "' does not exist");
+  const tinyobj::texture_option_t& o = m.diffuse_texopt;
+  if (o.clamp) t.wrap_s = t.wrap_t = TextureWrap::kClamp;
+  const float su = static_cast<float>(o.scale[0]), sv = static_cast<float>(o.scale[1]);
+  const float ou = static_cast<float>(o.origin_offset[0]),
+              ov = static_cast<float>(o.origin_offset[1]);
+  if (std::isfinite(su + sv + ou + ov)) t.uv_matrix = glm::mat3(su, 0, 0, 0, sv, 0, ou, ov, 1);
+  return t;
+}
+
 }  // namespace
 
 void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& xf,
@@ -86,18 +106,43 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   const size_t nv = attrib.vertices.size() / 3;
   const size_t nn = attrib.normals.size() / 3;
   std::vector<uint32_t> mtl_ids;
+  bool textured = false;
   if (!material) {
-    for (const tinyobj::material_t& m : reader.GetMaterials())
-      mtl_ids.push_back(builder.add_material(from_mtl(m)));
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    for (const tinyobj::material_t& m : reader.GetMaterials()) {
+      Material mat = from_mtl(m);
+      if (!m.diffuse_texname.empty()) {
+        mat.diffuse_texture = static_cast<int32_t>(builder.add_texture(map_kd(m, dir, path)));
+        textured = true;
+      }
+      mtl_ids.push_back(builder.add_material(std::move(mat)));
+    }
   }
+  const size_t nt = attrib.texcoords.size() / 2;
+  const bool use_uvs = textured && nt > 0;
   const DMat3 nxf = glm::transpose(glm::inverse(DMat3(xf)));
   const bool flip = glm::determinant(DMat3(xf)) < 0;
 
   std::vector<glm::uvec3> faces;  // file order: primitive ids follow it (BENCH_RAYS.md)
   std::vector<uint32_t> face_material;
   std::vector<DVec3> positions, normals;
-  std::unordered_map<uint64_t, uint32_t> vertex_of;  // (v, vn) -> vertex, only with normals
+  std::vector<Vec2> uvs;
+  struct Corner {
+    int v, n, t;
+    bool operator==(const Corner&) const = default;
+  };
+  struct CornerHash {
+    size_t operator()(const Corner& c) const {
+      uint64_t h = static_cast<uint32_t>(c.v);
+      h = h * 0x9E3779B97F4A7C15ull ^ static_cast<uint32_t>(c.n);
+      h = h * 0x9E3779B97F4A7C15ull ^ static_cast<uint32_t>(c.t);
+      return static_cast<size_t>(h ^ (h >> 29));
+    }
+  };
+  // (v, vn, vt) -> vertex, only when normals or texture coordinates split vertices.
+  std::unordered_map<Corner, uint32_t, CornerHash> vertex_of;
   const bool use_normals = nn > 0;
+  const bool split = use_normals || use_uvs;
   // NaN or infinite coordinates would poison every box above them (NUMERICS.md H9).
   for (size_t i = 0; i < attrib.vertices.size(); ++i)
     if (!std::isfinite(attrib.vertices[i]))
@@ -107,7 +152,7 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
     if (!std::isfinite(attrib.normals[i]))
       throw InputError(path + ": normal " + std::to_string(i / 3 + 1) +
                        ": component is not a finite number");
-  if (!use_normals) {
+  if (!split) {
     positions.resize(nv);
     for (size_t i = 0; i < nv; ++i)
       positions[i] = DVec3(xf * glm::dvec4(attrib.vertices[3 * i], attrib.vertices[3 * i + 1],
@@ -126,15 +171,18 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
         if (idx.vertex_index < 0 || static_cast<size_t>(idx.vertex_index) >= nv)
           throw InputError(path + ": shape '" + shape.name + "' face " + std::to_string(f) +
                            ": vertex index out of range");
-        if (!use_normals) {
+        if (!split) {
           tri[k] = static_cast<uint32_t>(idx.vertex_index);
           continue;
         }
         if (idx.normal_index >= 0 && static_cast<size_t>(idx.normal_index) >= nn)
           throw InputError(path + ": shape '" + shape.name + "' face " + std::to_string(f) +
                            ": normal index out of range");
-        uint64_t key = (static_cast<uint64_t>(idx.vertex_index) << 32) |
-                       static_cast<uint32_t>(idx.normal_index);
+        if (idx.texcoord_index >= 0 && static_cast<size_t>(idx.texcoord_index) >= nt)
+          throw InputError(path + ": shape '" + shape.name + "' face " + std::to_string(f) +
+                           ": texture coordinate index out of range");
+        const Corner key{idx.vertex_index, use_normals ? idx.normal_index : -1,
+                         use_uvs ? idx.texcoord_index : -1};
         auto [it, inserted] = vertex_of.try_emplace(key, static_cast<uint32_t>(positions.size()));
         if (inserted) {
           const size_t v = static_cast<size_t>(idx.vertex_index);
@@ -147,7 +195,16 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
             n = nxf * DVec3(attrib.normals[3 * ni], attrib.normals[3 * ni + 1],
                             attrib.normals[3 * ni + 2]);
           }
-          normals.push_back(n);
+          if (use_normals) normals.push_back(n);
+          if (use_uvs) {
+            Vec2 uv(0.f);
+            if (idx.texcoord_index >= 0) {
+              const size_t ti = static_cast<size_t>(idx.texcoord_index);
+              uv = Vec2(static_cast<float>(attrib.texcoords[2 * ti]),
+                        static_cast<float>(attrib.texcoords[2 * ti + 1]));
+            }
+            uvs.push_back(uv);
+          }
         }
         tri[k] = it->second;
       }
@@ -164,7 +221,7 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
       offset += fv;
     }
   }
-  builder.add_mesh(positions, faces, normals, face_material);
+  builder.add_mesh(positions, faces, normals, uvs, face_material);
 }
 
 }  // namespace whitted

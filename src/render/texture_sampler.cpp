@@ -1,0 +1,135 @@
+#include "render/texture_sampler.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagecache.h>
+#include <OpenImageIO/texture.h>
+
+#include <cmath>
+
+namespace whitted {
+
+namespace {
+
+OIIO::TextureOpt::Wrap to_oiio(TextureWrap w) {
+  switch (w) {
+    case TextureWrap::kClamp:
+      return OIIO::TextureOpt::WrapClamp;
+    case TextureWrap::kMirror:
+      return OIIO::TextureOpt::WrapMirror;
+    case TextureWrap::kRepeat:
+      break;
+  }
+  return OIIO::TextureOpt::WrapPeriodic;
+}
+
+float srgb_to_linear(float c) {
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+Color checker(const Texture& t, Vec2 uv, const DVec3& world) {
+  const double size = t.checker_size;
+  long long parity;
+  if (t.checker_space == CheckerSpace::kWorld) {
+    parity = static_cast<long long>(std::floor(world.x / size)) +
+             static_cast<long long>(std::floor(world.y / size)) +
+             static_cast<long long>(std::floor(world.z / size));
+  } else {
+    parity = static_cast<long long>(std::floor(uv.x / size)) +
+             static_cast<long long>(std::floor(uv.y / size));
+  }
+  return (parity & 1) ? t.checker_b : t.checker_a;
+}
+
+/// OIIO's ImageInput for an embedded image: a plain function, as add_file wants.
+OIIO::ImageInput* create_png_input() {
+  return OIIO::ImageInput::create("png").release();
+}
+OIIO::ImageInput* create_jpeg_input() {
+  return OIIO::ImageInput::create("jpeg").release();
+}
+
+}  // namespace
+
+struct TextureSampler::Impl {
+  OIIO::TextureSystem* system = nullptr;
+  std::vector<OIIO::TextureSystem::TextureHandle*> handles;
+  std::vector<OIIO::TextureOpt> options;
+  std::vector<int> channels;
+  std::vector<char> srgb;  ///< integer images the loader calls colour are sRGB-encoded
+  std::vector<std::unique_ptr<OIIO::Filesystem::IOMemReader>> proxies;
+  ~Impl() {
+    if (system) OIIO::TextureSystem::destroy(system);
+  }
+};
+
+TextureSampler::TextureSampler(const Scene& scene)
+    : impl_(std::make_unique<Impl>()), scene_(scene) {
+  Impl& im = *impl_;
+  im.system = OIIO::TextureSystem::create(/*shared=*/false);
+  // Untiled PNG/JPEG get their MIP levels built in the cache; the cache bounds memory.
+  im.system->attribute("automip", 1);
+  im.system->attribute("max_memory_MB", 512.0f);
+  im.system->attribute("max_open_files", 64);
+  im.handles.resize(scene.textures.size(), nullptr);
+  im.options.resize(scene.textures.size());
+  im.channels.resize(scene.textures.size(), 3);
+  im.srgb.resize(scene.textures.size(), 0);
+  for (size_t i = 0; i < scene.textures.size(); ++i) {
+    const Texture& t = scene.textures[i];
+    if (t.kind != TextureKind::kImage) continue;
+    const OIIO::ustring name(t.file);
+    if (t.embedded) {
+      auto proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(
+          const_cast<unsigned char*>(t.embedded->data()), t.embedded->size());
+      OIIO::ImageSpec config;
+      OIIO::Filesystem::IOProxy* raw = proxy.get();
+      config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &raw);
+      im.system->imagecache()->add_file(
+          name, t.embedded_format == "jpeg" ? create_jpeg_input : create_png_input, &config);
+      im.proxies.push_back(std::move(proxy));
+    }
+    const OIIO::ImageSpec* spec = im.system->imagespec(name);
+    if (!spec) {
+      std::string err = im.system->geterror();
+      throw InputError(t.file + ": cannot read texture" + (err.empty() ? "" : " (" + err + ")") +
+                       " referenced by " + t.referenced_by);
+    }
+    // Grey (with or without alpha) reads one channel; colour reads RGB, never alpha.
+    im.channels[i] = spec->nchannels >= 3 ? 3 : 1;
+    const OIIO::TypeDesc::BASETYPE base = OIIO::TypeDesc::BASETYPE(spec->format.basetype);
+    im.srgb[i] = t.srgb && (base == OIIO::TypeDesc::UINT8 || base == OIIO::TypeDesc::UINT16);
+    im.handles[i] = im.system->get_texture_handle(name);
+    OIIO::TextureOpt& o = im.options[i];
+    o.swrap = to_oiio(t.wrap_s);
+    o.twrap = to_oiio(t.wrap_t);
+    o.mipmode = t.mipmap ? OIIO::TextureOpt::MipModeTrilinear : OIIO::TextureOpt::MipModeNoMIP;
+    o.interpmode = t.filter == TextureFilter::kNearest ? OIIO::TextureOpt::InterpClosest
+                   : t.filter == TextureFilter::kCubic ? OIIO::TextureOpt::InterpBicubic
+                                                       : OIIO::TextureOpt::InterpBilinear;
+  }
+}
+
+TextureSampler::~TextureSampler() = default;
+
+Color TextureSampler::lookup(uint32_t index, Vec2 uv, float width, const DVec3& world) const {
+  const Texture& t = scene_.textures[index];
+  const glm::vec3 m = t.uv_matrix * glm::vec3(uv, 1.f);
+  if (t.kind == TextureKind::kChecker) return checker(t, Vec2(m), world);
+  const Impl& im = *impl_;
+  const float s = m.x, tt = t.flip_v ? 1.f - m.y : m.y;
+  // An isotropic footprint: the filter width of a ray cone (RTG ch. 20).
+  const float d = std::isfinite(width) ? width : 0.f;
+  OIIO::TextureOpt opt = im.options[index];
+  float rgb[3] = {0.f, 0.f, 0.f};
+  if (!im.system->texture(im.handles[index], im.system->get_perthread_info(), opt, s, tt, d, 0.f,
+                          0.f, d, im.channels[index], rgb))
+    return Color(1.f, 0.f, 1.f);  // opened at start, so this is a cache failure: show it
+  if (im.channels[index] == 1) rgb[1] = rgb[2] = rgb[0];
+  Color c(rgb[0], rgb[1], rgb[2]);
+  // Decoded after filtering: cheaper, and the difference is below 8-bit steps
+  // except across sharp high-contrast edges.
+  if (im.srgb[index]) c = Color(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
+  return c;
+}
+
+}  // namespace whitted

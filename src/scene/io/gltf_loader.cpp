@@ -1,0 +1,660 @@
+#include "scene/io/gltf_loader.h"
+
+#include "scene/io/load.h"
+#include "scene/limits.h"
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+namespace whitted {
+
+Material classify_gltf_material(const GltfMaterialParams& p) {
+  Material m = default_material();
+  m.name = p.name;
+  const float metallic = std::clamp(p.metallic, 0.f, 1.f);
+  const float roughness = std::clamp(p.roughness, 0.f, 1.f);
+  const Color base = glm::max(p.base_color, Color(0.f));
+  const float ior = p.ior > 0.f ? p.ior : 1.5f;
+  // metallic = 1 is opaque whatever transmission says.
+  const float transmission = std::clamp(p.transmission, 0.f, 1.f) * (1.f - metallic);
+  const float f0_dielectric = ((ior - 1.f) / (ior + 1.f)) * ((ior - 1.f) / (ior + 1.f));
+  const Color f0 = glm::mix(Color(f0_dielectric), base, metallic);
+
+  m.diffuse = base * (1.f - metallic) * (1.f - transmission);
+  m.ambient = m.diffuse;
+  m.specular = f0;
+  m.specular_model = SpecularModel::kBlinn;
+  const float alpha = std::max(roughness * roughness, 1e-3f);
+  m.shininess = std::clamp(2.f / (alpha * alpha) - 2.f, 1.f, 1e4f);
+  m.reflective = f0 * (1.f - roughness) * (1.f - roughness);
+  m.ior = ior;
+  if (transmission > 0.f) {
+    m.transmissive = base * transmission;
+    m.fresnel = true;
+    m.thin_walled = !(p.thickness > 0.f);
+    if (!m.thin_walled && std::isfinite(p.attenuation_distance) && p.attenuation_distance > 0.f) {
+      const Color c = glm::clamp(p.attenuation_color, Color(1e-6f), Color(1.f));
+      m.absorption = -glm::log(c) / p.attenuation_distance;
+    }
+    // With Fresnel on, the mirror share of a transmissive surface comes from F.
+    if (metallic == 0.f) m.reflective = Color(0.f);
+  }
+  return m;
+}
+
+namespace {
+
+using Ptr = std::string;
+
+/// Extensions whose meaning we map; any other in extensionsUsed gets a warning,
+/// in extensionsRequired an error (the spec forbids rendering without them).
+const std::set<std::string> kSupportedExtensions = {
+    "KHR_lights_punctual", "KHR_materials_transmission", "KHR_materials_ior",
+    "KHR_materials_volume", "KHR_texture_transform"};
+
+/// Keeps encoded image bytes as they are: OpenImageIO decodes them later, and
+/// only for images a material actually uses.
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+  if (size < 0) return false;
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
+}
+
+double number_or(const tinygltf::Value& obj, const char* key, double fallback) {
+  if (!obj.IsObject() || !obj.Has(key)) return fallback;
+  const tinygltf::Value& v = obj.Get(key);
+  return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+}
+
+class GltfLoader {
+ public:
+  GltfLoader(SceneBuilder& b, std::string path, const GltfOptions& options)
+      : b_(b), path_(std::move(path)), options_(options) {}
+
+  void load(const DMat4& xf) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path_, ec))
+      throw InputError(path_ + ": cannot open file");
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(keep_image_bytes, nullptr);
+    std::string err, warn;
+    const bool binary = file_extension(path_) == ".glb";
+    const std::string text = binary ? std::string() : read_file(path_);
+    if (!binary && text.find_first_not_of(" \t\r\n") == std::string::npos)
+      throw InputError(path_ + ": empty file (expected a glTF JSON document)");
+    const bool ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
+                           : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
+    if (!ok) {
+      trim(err);
+      throw InputError(path_ + ": invalid glTF: " + (err.empty() ? "parse failed" : err));
+    }
+    if (!warn.empty()) {
+      trim(warn);
+      b_.scene().warnings.add(path_ + ": " + warn);
+    }
+    for (const std::string& e : model_.extensionsRequired)
+      if (!kSupportedExtensions.count(e))
+        throw InputError(path_ + ": /extensionsRequired: extension '" + e + "' is not supported");
+    for (const std::string& e : model_.extensionsUsed)
+      if (!kSupportedExtensions.count(e))
+        b_.scene().warnings.add(path_ + ": extension '" + e + "' is not supported; ignored");
+
+    materials_.assign(model_.materials.size(), UINT32_MAX);
+    std::vector<int> roots;
+    if (!model_.scenes.empty()) {
+      int s = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+      if (s >= static_cast<int>(model_.scenes.size()))
+        fail("/scene", "scene " + std::to_string(s) + " does not exist");
+      roots = model_.scenes[static_cast<size_t>(s)].nodes;
+      root_ptr_ = "/scenes/" + std::to_string(s) + "/nodes";
+    } else {
+      // No scenes: every node that is nobody's child is a root.
+      std::vector<char> is_child(model_.nodes.size(), 0);
+      for (const tinygltf::Node& n : model_.nodes)
+        for (int c : n.children)
+          if (c >= 0 && static_cast<size_t>(c) < is_child.size()) is_child[c] = 1;
+      for (size_t i = 0; i < model_.nodes.size(); ++i)
+        if (!is_child[i]) roots.push_back(static_cast<int>(i));
+      root_ptr_ = "/nodes";
+    }
+    on_path_.assign(model_.nodes.size(), 0);
+    for (size_t i = 0; i < roots.size(); ++i)
+      node(roots[i], root_ptr_ + "/" + std::to_string(i), xf, 0);
+
+    if (!options_.top_level) return;
+    choose_camera();
+    if (!b_.has_lights()) {
+      b_.scene().warnings.add(path_ +
+                              ": no KHR_lights_punctual lights; using the default point light");
+      b_.add_light(b_.default_light());
+    }
+  }
+
+ private:
+  SceneBuilder& b_;
+  std::string path_;
+  GltfOptions options_;
+  tinygltf::Model model_;
+  std::string root_ptr_;
+  std::vector<uint32_t> materials_;  ///< glTF material -> ours, made on first use
+  uint32_t default_material_ = UINT32_MAX;
+  std::vector<char> on_path_;  ///< cycle detection in the node graph
+  struct CameraNode {
+    int node, camera;
+    DMat4 world;
+  };
+  std::vector<CameraNode> cameras_;  ///< depth-first order
+
+  [[noreturn]] void fail(const Ptr& ptr, const std::string& what) const {
+    throw InputError(path_ + ": " + ptr + ": " + what);
+  }
+  static void trim(std::string& s) {
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  }
+  template <class T>
+  const T& at(const std::vector<T>& v, int index, const char* what, const Ptr& ptr) const {
+    if (index < 0 || static_cast<size_t>(index) >= v.size())
+      fail(ptr, std::string("refers to ") + what + " " + std::to_string(index) +
+                    ", which does not exist (" + std::to_string(v.size()) + " in the file)");
+    return v[static_cast<size_t>(index)];
+  }
+
+  // ---- nodes ----------------------------------------------------------------
+  DMat4 local_transform(const tinygltf::Node& n, const Ptr& p) const {
+    auto finite = [&](const std::vector<double>& v, const char* key) {
+      for (double x : v)
+        if (!std::isfinite(x)) fail(p + "/" + key, "expected finite numbers");
+    };
+    if (!n.matrix.empty()) {
+      if (n.matrix.size() != 16) fail(p + "/matrix", "expected 16 numbers");
+      finite(n.matrix, "matrix");
+      return glm::make_mat4(n.matrix.data());  // column-major, like glm
+    }
+    DMat4 m(1.0);
+    if (!n.translation.empty()) {
+      if (n.translation.size() != 3) fail(p + "/translation", "expected 3 numbers");
+      finite(n.translation, "translation");
+      m = glm::translate(m, DVec3(n.translation[0], n.translation[1], n.translation[2]));
+    }
+    if (!n.rotation.empty()) {
+      if (n.rotation.size() != 4) fail(p + "/rotation", "expected a quaternion of 4 numbers");
+      finite(n.rotation, "rotation");
+      glm::dquat q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
+      const double len = glm::length(q);
+      if (!(len > 0)) fail(p + "/rotation", "expected a non-zero quaternion");
+      m = m * glm::mat4_cast(q / len);
+    }
+    if (!n.scale.empty()) {
+      if (n.scale.size() != 3) fail(p + "/scale", "expected 3 numbers");
+      finite(n.scale, "scale");
+      m = glm::scale(m, DVec3(n.scale[0], n.scale[1], n.scale[2]));
+    }
+    return m;
+  }
+
+  void node(int index, const Ptr& ref, const DMat4& parent, int depth) {
+    const tinygltf::Node& n = at(model_.nodes, index, "node", ref);
+    const Ptr p = "/nodes/" + std::to_string(index);
+    if (on_path_[static_cast<size_t>(index)]) fail(p, "node is its own ancestor (a cycle)");
+    if (depth > 1024) fail(p, "node hierarchy deeper than 1024");
+    on_path_[static_cast<size_t>(index)] = 1;
+    const DMat4 world = parent * local_transform(n, p);
+    if (n.mesh >= 0 || n.mesh < -1) mesh(n.mesh, p + "/mesh", world);
+    if (n.camera != -1) {
+      at(model_.cameras, n.camera, "camera", p + "/camera");
+      cameras_.push_back({index, n.camera, world});
+    }
+    auto ext = n.extensions.find("KHR_lights_punctual");
+    if (ext != n.extensions.end()) {
+      const tinygltf::Value& v = ext->second;
+      if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsNumber())
+        fail(p + "/extensions/KHR_lights_punctual", "expected an object with a 'light' index");
+      light(v.Get("light").GetNumberAsInt(), p + "/extensions/KHR_lights_punctual/light", world);
+    }
+    for (size_t i = 0; i < n.children.size(); ++i)
+      node(n.children[i], p + "/children/" + std::to_string(i), world, depth + 1);
+    on_path_[static_cast<size_t>(index)] = 0;
+  }
+
+  // ---- accessors ------------------------------------------------------------
+  /// Reads accessor `index` as doubles, `components` per element, checking that
+  /// every byte it names lies inside its buffer (tinygltf does not).
+  std::vector<double> read_accessor(int index, const Ptr& ref, int type,
+                                    std::initializer_list<int> component_types,
+                                    const char* what) const {
+    const tinygltf::Accessor& a = at(model_.accessors, index, "accessor", ref);
+    const Ptr p = "/accessors/" + std::to_string(index);
+    if (a.type != type) fail(p + "/type", std::string("unexpected element type for ") + what);
+    if (std::find(component_types.begin(), component_types.end(), a.componentType) ==
+        component_types.end())
+      fail(p + "/componentType", std::string("unsupported component type ") +
+                                     std::to_string(a.componentType) + " for " + what);
+    const int comps = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+    if (a.count > static_cast<size_t>(kMaxGltfElements))
+      fail(p + "/count", "more than " + std::to_string(kMaxGltfElements) + " elements");
+    std::vector<double> out(a.count * static_cast<size_t>(comps), 0.0);
+    if (a.bufferView >= 0)
+      read_view(a.bufferView, p + "/bufferView", a.byteOffset, a.count, comps, a.componentType,
+                a.normalized, out.data());
+    else if (a.bufferView < -1)
+      fail(p + "/bufferView", "expected a non-negative index");
+    if (a.sparse.isSparse) {
+      const int n = a.sparse.count;
+      if (n < 0 || static_cast<size_t>(n) > a.count)
+        fail(p + "/sparse/count", "expected at most the accessor's count");
+      std::vector<double> idx(static_cast<size_t>(n));
+      const int itype = a.sparse.indices.componentType;
+      if (itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+          itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+          itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+        fail(p + "/sparse/indices/componentType", "expected an unsigned integer type");
+      read_view(a.sparse.indices.bufferView, p + "/sparse/indices/bufferView",
+                static_cast<size_t>(std::max(0, a.sparse.indices.byteOffset)),
+                static_cast<size_t>(n), 1, itype, false, idx.data());
+      std::vector<double> values(static_cast<size_t>(n) * comps);
+      read_view(a.sparse.values.bufferView, p + "/sparse/values/bufferView",
+                static_cast<size_t>(std::max(0, a.sparse.values.byteOffset)),
+                static_cast<size_t>(n), comps, a.componentType, a.normalized, values.data());
+      for (int i = 0; i < n; ++i) {
+        const double k = idx[static_cast<size_t>(i)];
+        if (!(k < static_cast<double>(a.count)))
+          fail(p + "/sparse/indices", "index beyond the accessor's count");
+        for (int c = 0; c < comps; ++c)
+          out[static_cast<size_t>(k) * comps + c] = values[static_cast<size_t>(i) * comps + c];
+      }
+    }
+    return out;
+  }
+
+  void read_view(int view_index, const Ptr& ref, size_t offset, size_t count, int comps,
+                 int component_type, bool normalized, double* out) const {
+    const tinygltf::BufferView& v = at(model_.bufferViews, view_index, "bufferView", ref);
+    const Ptr vp = "/bufferViews/" + std::to_string(view_index);
+    const tinygltf::Buffer& buf = at(model_.buffers, v.buffer, "buffer", vp + "/buffer");
+    if (v.byteOffset > buf.data.size() || v.byteLength > buf.data.size() - v.byteOffset)
+      fail(vp, "byteOffset + byteLength exceeds buffer " + std::to_string(v.buffer) + "'s " +
+                   std::to_string(buf.data.size()) + " bytes");
+    const size_t csize = static_cast<size_t>(
+        tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(component_type)));
+    const size_t elem = csize * static_cast<size_t>(comps);
+    const size_t stride = v.byteStride ? v.byteStride : elem;
+    if (stride < elem) fail(vp + "/byteStride", "smaller than one element");
+    if (count > 0 && (offset > v.byteLength || (count - 1) > (v.byteLength - offset) / stride ||
+                      (count - 1) * stride + elem > v.byteLength - offset))
+      fail(ref, "elements run past the end of bufferView " + std::to_string(view_index));
+    const unsigned char* base = buf.data.data() + v.byteOffset + offset;
+    for (size_t i = 0; i < count; ++i) {
+      const unsigned char* e = base + i * stride;
+      for (int c = 0; c < comps; ++c)
+        out[i * comps + c] = component(e + c * csize, component_type, normalized);
+    }
+  }
+
+  static double component(const unsigned char* p, int type, bool normalized) {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float f;
+        std::memcpy(&f, p, 4);
+        return f;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return normalized ? p[0] / 255.0 : p[0];
+      case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const double x = static_cast<signed char>(p[0]);
+        return normalized ? std::max(x / 127.0, -1.0) : x;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t u;
+        std::memcpy(&u, p, 2);
+        return normalized ? u / 65535.0 : u;
+      }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t s;
+        std::memcpy(&s, p, 2);
+        return normalized ? std::max(s / 32767.0, -1.0) : s;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        uint32_t u;
+        std::memcpy(&u, p, 4);
+        return u;
+      }
+    }
+    return 0.0;
+  }
+
+  // ---- meshes -----------------------------------------------------------------
+  void mesh(int index, const Ptr& ref, const DMat4& world) {
+    const tinygltf::Mesh& m = at(model_.meshes, index, "mesh", ref);
+    const Ptr mp = "/meshes/" + std::to_string(index);
+    const DMat3 nxf = glm::transpose(glm::inverse(DMat3(world)));
+    const bool flip = glm::determinant(DMat3(world)) < 0;
+    for (size_t pi = 0; pi < m.primitives.size(); ++pi) {
+      const tinygltf::Primitive& prim = m.primitives[pi];
+      const Ptr p = mp + "/primitives/" + std::to_string(pi);
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          prim.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        b_.scene().warnings.add(path_ + ": " + p + ": points and lines are not rendered; skipped");
+        continue;
+      }
+      auto pos_it = prim.attributes.find("POSITION");
+      if (pos_it == prim.attributes.end()) fail(p + "/attributes", "missing POSITION");
+      const std::vector<double> pos =
+          read_accessor(pos_it->second, p + "/attributes/POSITION", TINYGLTF_TYPE_VEC3,
+                        {TINYGLTF_COMPONENT_TYPE_FLOAT}, "POSITION");
+      const size_t nv = pos.size() / 3;
+      for (double x : pos)
+        if (!std::isfinite(x))
+          fail("/accessors/" + std::to_string(pos_it->second), "POSITION is not finite");
+      std::vector<DVec3> world_pos(nv), normals;
+      for (size_t i = 0; i < nv; ++i)
+        world_pos[i] = DVec3(world * glm::dvec4(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0));
+      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
+        const std::vector<double> n =
+            read_accessor(it->second, p + "/attributes/NORMAL", TINYGLTF_TYPE_VEC3,
+                          {TINYGLTF_COMPONENT_TYPE_FLOAT}, "NORMAL");
+        if (n.size() != pos.size()) fail(p + "/attributes/NORMAL", "count differs from POSITION");
+        normals.resize(nv);
+        for (size_t i = 0; i < nv; ++i) {
+          DVec3 v(n[3 * i], n[3 * i + 1], n[3 * i + 2]);
+          normals[i] = std::isfinite(v.x + v.y + v.z) ? nxf * v : DVec3(0.0);
+        }
+      }
+      std::vector<Vec2> uvs;
+      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
+        const std::vector<double> t =
+            read_accessor(it->second, p + "/attributes/TEXCOORD_0", TINYGLTF_TYPE_VEC2,
+                          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                          "TEXCOORD_0");
+        if (t.size() / 2 != nv) fail(p + "/attributes/TEXCOORD_0", "count differs from POSITION");
+        uvs.resize(nv);
+        for (size_t i = 0; i < nv; ++i) {
+          uvs[i] = Vec2(static_cast<float>(t[2 * i]), static_cast<float>(t[2 * i + 1]));
+          if (!std::isfinite(uvs[i].x + uvs[i].y)) uvs[i] = Vec2(0.f);
+        }
+      }
+      std::vector<uint32_t> idx;
+      if (prim.indices >= 0) {
+        const std::vector<double> raw = read_accessor(
+            prim.indices, p + "/indices", TINYGLTF_TYPE_SCALAR,
+            {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+             TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+            "indices");
+        idx.reserve(raw.size());
+        for (double r : raw) {
+          if (!(r < static_cast<double>(nv)))
+            fail("/accessors/" + std::to_string(prim.indices),
+                 "index " + std::to_string(static_cast<uint64_t>(r)) + " out of range (" +
+                     std::to_string(nv) + " vertices)");
+          idx.push_back(static_cast<uint32_t>(r));
+        }
+      } else {
+        idx.resize(nv);
+        for (size_t i = 0; i < nv; ++i) idx[i] = static_cast<uint32_t>(i);
+      }
+      std::vector<glm::uvec3> tris;
+      if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
+        if (idx.size() % 3 != 0)
+          fail(prim.indices >= 0 ? p + "/indices" : p + "/attributes/POSITION",
+               "triangle list length is not a multiple of 3");
+        for (size_t i = 0; i + 2 < idx.size(); i += 3)
+          tris.emplace_back(idx[i], idx[i + 1], idx[i + 2]);
+      } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (size_t i = 0; i + 2 < idx.size(); ++i)
+          tris.push_back(i % 2 == 0 ? glm::uvec3(idx[i], idx[i + 1], idx[i + 2])
+                                    : glm::uvec3(idx[i + 1], idx[i], idx[i + 2]));
+      } else {
+        for (size_t i = 1; i + 1 < idx.size(); ++i) tris.emplace_back(idx[0], idx[i], idx[i + 1]);
+      }
+      if (flip)
+        for (glm::uvec3& t : tris) std::swap(t.y, t.z);
+      if (tris.empty()) continue;
+      const uint32_t mats[1] = {material(prim.material, p + "/material", !uvs.empty())};
+      b_.add_mesh(world_pos, tris, normals, uvs, mats);
+    }
+  }
+
+  // ---- materials ----------------------------------------------------------------
+  uint32_t material(int index, const Ptr& ref, bool has_uvs) {
+    if (index == -1) {
+      // The spec's default material (white, fully metallic and rough).
+      if (default_material_ == UINT32_MAX) {
+        GltfMaterialParams d;
+        d.name = "glTF default";
+        default_material_ = b_.add_material(classify_gltf_material(d));
+      }
+      return default_material_;
+    }
+    const tinygltf::Material& gm = at(model_.materials, index, "material", ref);
+    uint32_t& id = materials_[static_cast<size_t>(index)];
+    if (id != UINT32_MAX) return id;
+    const Ptr p = "/materials/" + std::to_string(index);
+    GltfMaterialParams mp;
+    mp.name = gm.name;
+    const auto& pbr = gm.pbrMetallicRoughness;
+    if (pbr.baseColorFactor.size() >= 3)
+      mp.base_color = Color(static_cast<float>(pbr.baseColorFactor[0]),
+                            static_cast<float>(pbr.baseColorFactor[1]),
+                            static_cast<float>(pbr.baseColorFactor[2]));
+    mp.metallic = static_cast<float>(pbr.metallicFactor);
+    mp.roughness = static_cast<float>(pbr.roughnessFactor);
+    for (float v : {mp.base_color.r, mp.base_color.g, mp.base_color.b, mp.metallic, mp.roughness})
+      if (!std::isfinite(v)) fail(p + "/pbrMetallicRoughness", "expected finite factors");
+    if (auto e = gm.extensions.find("KHR_materials_transmission"); e != gm.extensions.end())
+      mp.transmission = static_cast<float>(number_or(e->second, "transmissionFactor", 0.0));
+    if (auto e = gm.extensions.find("KHR_materials_ior"); e != gm.extensions.end())
+      mp.ior = static_cast<float>(number_or(e->second, "ior", 1.5));
+    if (auto e = gm.extensions.find("KHR_materials_volume"); e != gm.extensions.end()) {
+      const tinygltf::Value& v = e->second;
+      mp.thickness = static_cast<float>(number_or(v, "thicknessFactor", 0.0));
+      mp.attenuation_distance = static_cast<float>(number_or(v, "attenuationDistance", kInfinity));
+      if (v.IsObject() && v.Has("attenuationColor") && v.Get("attenuationColor").IsArray() &&
+          v.Get("attenuationColor").ArrayLen() == 3) {
+        const tinygltf::Value& c = v.Get("attenuationColor");
+        for (int k = 0; k < 3; ++k)
+          if (c.Get(k).IsNumber())
+            mp.attenuation_color[k] = static_cast<float>(c.Get(k).GetNumberAsDouble());
+      }
+    }
+    for (float v : {mp.transmission, mp.ior, mp.thickness, mp.attenuation_color.r,
+                    mp.attenuation_color.g, mp.attenuation_color.b})
+      if (!std::isfinite(v)) fail(p + "/extensions", "expected finite numbers");
+    if (!(mp.ior >= 1.f) && mp.ior != 0.f)
+      fail(p + "/extensions/KHR_materials_ior/ior", "expected >= 1");
+    if (mp.ior == 0.f) mp.ior = 1.5f;  // the extension's "0: infinitely thin" is not ours to model
+    Material m = classify_gltf_material(mp);
+    if (pbr.baseColorTexture.index >= 0) {
+      if (!has_uvs)
+        b_.scene().warnings.add(path_ + ": " + p +
+                                ": base colour texture on a primitive without TEXCOORD_0");
+      if (pbr.baseColorTexture.texCoord != 0)
+        b_.scene().warnings.add(path_ + ": " + p + ": TEXCOORD_" +
+                                std::to_string(pbr.baseColorTexture.texCoord) +
+                                " is not supported; using TEXCOORD_0");
+      m.diffuse_texture = static_cast<int32_t>(
+          texture(pbr.baseColorTexture, p + "/pbrMetallicRoughness/baseColorTexture"));
+    }
+    id = b_.add_material(std::move(m));
+    return id;
+  }
+
+  uint32_t texture(const tinygltf::TextureInfo& info, const Ptr& p) {
+    const tinygltf::Texture& t = at(model_.textures, info.index, "texture", p + "/index");
+    const Ptr tp = "/textures/" + std::to_string(info.index);
+    const tinygltf::Image& img = at(model_.images, t.source, "image", tp + "/source");
+    const Ptr ip = "/images/" + std::to_string(t.source);
+    Texture tex;
+    tex.flip_v = false;  // glTF's uv (0, 0) is the first pixel, as for OIIO
+    tex.srgb = true;     // base colour textures are sRGB by the spec
+    tex.referenced_by = path_ + " " + p;
+    const bool external = !img.uri.empty() && img.uri.rfind("data:", 0) != 0;
+    if (external) {
+      tex.file = resolve_relative(path_, img.uri);
+    } else {
+      if (img.image.empty()) fail(ip, "image has no data");
+      tex.file = path_ + "#images/" + std::to_string(t.source);
+      tex.embedded = std::make_shared<const std::vector<unsigned char>>(img.image);
+      const auto& d = img.image;
+      if (d.size() >= 8 && std::memcmp(d.data(), "\x89PNG", 4) == 0)
+        tex.embedded_format = "png";
+      else if (d.size() >= 3 && d[0] == 0xFF && d[1] == 0xD8)
+        tex.embedded_format = "jpeg";
+      else
+        fail(ip, "embedded image is neither PNG nor JPEG");
+    }
+    if (t.sampler >= 0) {
+      const tinygltf::Sampler& s = at(model_.samplers, t.sampler, "sampler", tp + "/sampler");
+      auto wrap = [](int w) {
+        return w == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? TextureWrap::kClamp
+               : w == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? TextureWrap::kMirror
+                                                            : TextureWrap::kRepeat;
+      };
+      tex.wrap_s = wrap(s.wrapS);
+      tex.wrap_t = wrap(s.wrapT);
+      if (s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST) tex.filter = TextureFilter::kNearest;
+      if (s.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ||
+          s.minFilter == TINYGLTF_TEXTURE_FILTER_LINEAR)
+        tex.mipmap = false;
+    }
+    if (auto e = info.extensions.find("KHR_texture_transform"); e != info.extensions.end()) {
+      const tinygltf::Value& v = e->second;
+      auto pair = [&](const char* key, Vec2 fallback) {
+        if (!v.IsObject() || !v.Has(key) || !v.Get(key).IsArray() || v.Get(key).ArrayLen() != 2)
+          return fallback;
+        const tinygltf::Value& a = v.Get(key);
+        if (!a.Get(0).IsNumber() || !a.Get(1).IsNumber()) return fallback;
+        return Vec2(static_cast<float>(a.Get(0).GetNumberAsDouble()),
+                    static_cast<float>(a.Get(1).GetNumberAsDouble()));
+      };
+      const Vec2 offset = pair("offset", Vec2(0.f)), scale = pair("scale", Vec2(1.f));
+      const float rot = static_cast<float>(number_or(v, "rotation", 0.0));
+      if (!std::isfinite(offset.x + offset.y + scale.x + scale.y + rot))
+        fail(p + "/extensions/KHR_texture_transform", "expected finite numbers");
+      // The extension's matrix T * R * S, column-major.
+      const float c = std::cos(rot), s = std::sin(rot);
+      const glm::mat3 T(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+      const glm::mat3 R(c, s, 0, -s, c, 0, 0, 0, 1);
+      const glm::mat3 S(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+      tex.uv_matrix = T * R * S;
+    }
+    return b_.add_texture(std::move(tex));
+  }
+
+  // ---- lights and cameras -----------------------------------------------------------
+  void light(int index, const Ptr& ref, const DMat4& world) {
+    const tinygltf::Light& l = at(model_.lights, index, "light", ref);
+    const Ptr p = "/extensions/KHR_lights_punctual/lights/" + std::to_string(index);
+    LightSpec s;
+    Color color(1.f);
+    if (l.color.size() == 3)
+      color = Color(static_cast<float>(l.color[0]), static_cast<float>(l.color[1]),
+                    static_cast<float>(l.color[2]));
+    if (!std::isfinite(color.r + color.g + color.b) || glm::any(glm::lessThan(color, Color(0.f))))
+      fail(p + "/color", "expected three non-negative numbers");
+    if (!std::isfinite(l.intensity) || l.intensity < 0)
+      fail(p + "/intensity", "expected a non-negative number");
+    // Candela (point, spot) and lux (directional) are radiometric here through the
+    // Lambertian 1/pi: kd L (n.l) then equals (kd / pi) E (n.l), glTF's own result.
+    s.light.radiance = color * static_cast<float>(l.intensity / kPi);
+    s.position = DVec3(world * glm::dvec4(0, 0, 0, 1));
+    s.direction = DVec3(world * glm::dvec4(0, 0, -1, 0));
+    if (!(glm::length(s.direction) > 0)) s.direction = DVec3(0, 0, -1);
+    if (l.type == "directional") {
+      s.light.type = LightType::kDirectional;
+    } else if (l.type == "point" || l.type == "spot") {
+      s.light.type = l.type == "point" ? LightType::kPoint : LightType::kSpot;
+      s.light.attenuation = Vec3(0.f, 0.f, 1.f);  // inverse square
+      if (l.range > 0 && std::isfinite(l.range)) s.light.range = static_cast<float>(l.range);
+      if (l.type == "spot") {
+        const double inner = l.spot.innerConeAngle, outer = l.spot.outerConeAngle;
+        if (!(inner >= 0 && inner < outer && outer <= kPi / 2 + 1e-9))
+          fail(p + "/spot", "expected 0 <= innerConeAngle < outerConeAngle <= pi/2");
+        s.light.cos_inner = static_cast<float>(std::cos(inner));
+        s.light.cos_outer = static_cast<float>(std::cos(outer));
+        s.light.spot_falloff = SpotFalloff::kLinearSquared;
+      }
+    } else {
+      fail(p + "/type", "expected 'directional', 'point' or 'spot', got '" + l.type + "'");
+    }
+    b_.add_light(s);
+  }
+
+  void choose_camera() {
+    if (cameras_.empty()) {
+      if (!options_.camera.empty())
+        throw InputError(path_ + ": --camera " + options_.camera + ": the file has no cameras");
+      b_.scene().warnings.add(path_ + ": no camera in glTF file; using the default framing");
+      return;
+    }
+    size_t chosen = 0;
+    if (!options_.camera.empty()) {
+      const std::string& want = options_.camera;
+      bool found = false;
+      if (want.find_first_not_of("0123456789") == std::string::npos && want.size() < 10) {
+        chosen = std::stoul(want);
+        found = chosen < cameras_.size();
+      } else {
+        for (size_t i = 0; i < cameras_.size() && !found; ++i)
+          if (model_.nodes[static_cast<size_t>(cameras_[i].node)].name == want ||
+              model_.cameras[static_cast<size_t>(cameras_[i].camera)].name == want) {
+            chosen = i;
+            found = true;
+          }
+      }
+      if (!found)
+        throw InputError(path_ + ": --camera " + want + ": no such camera (the file has " +
+                         std::to_string(cameras_.size()) + ", numbered from 0, or give a name)");
+    }
+    const CameraNode& cn = cameras_[chosen];
+    const tinygltf::Camera& c = model_.cameras[static_cast<size_t>(cn.camera)];
+    const Ptr p = "/cameras/" + std::to_string(cn.camera);
+    CameraSpec spec;
+    spec.eye = DVec3(cn.world * glm::dvec4(0, 0, 0, 1));
+    const DVec3 forward = DVec3(cn.world * glm::dvec4(0, 0, -1, 0));
+    spec.look_at = spec.eye + forward;
+    spec.up = DVec3(cn.world * glm::dvec4(0, 1, 0, 0));
+    double aspect = 0;
+    if (c.type == "perspective") {
+      const double yfov = c.perspective.yfov;
+      if (!(yfov > 0 && yfov < kPi)) fail(p + "/perspective/yfov", "expected radians in (0, pi)");
+      spec.type = CameraType::kPerspective;
+      spec.fov_y_deg = yfov * 180.0 / kPi;
+      aspect = c.perspective.aspectRatio;
+    } else if (c.type == "orthographic") {
+      const double ymag = c.orthographic.ymag, xmag = c.orthographic.xmag;
+      if (!(ymag > 0 && std::isfinite(ymag)))
+        fail(p + "/orthographic/ymag", "expected a positive number");
+      spec.type = CameraType::kOrthographic;
+      spec.ortho_height = 2.0 * ymag;  // ymag is a half extent
+      if (xmag > 0 && std::isfinite(xmag)) aspect = xmag / ymag;
+    } else {
+      fail(p + "/type", "expected 'perspective' or 'orthographic'");
+    }
+    b_.set_camera(spec);
+    // No image size in glTF: 480 rows, the camera's aspect when it gives one.
+    if (aspect > 0 && std::isfinite(aspect)) {
+      ImageSize& img = b_.scene().image;
+      img.height = 480;
+      img.width = static_cast<int>(std::clamp(std::lround(480 * aspect), 1L, kMaxImageDimension));
+    }
+  }
+};
+
+}  // namespace
+
+void load_gltf(SceneBuilder& builder, const std::string& path, const DMat4& xf,
+               const GltfOptions& options) {
+  GltfLoader(builder, path, options).load(xf);
+}
+
+}  // namespace whitted

@@ -1,0 +1,46 @@
+#pragma once
+// What a material's diffuse texture is: an image sampled through OpenImageIO's
+// TextureSystem (render/texture_sampler.h), or a procedural checker. Pure data:
+// loaders fill it, the sampler evaluates it, nothing here opens a file.
+
+#include "core/math.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace whitted {
+
+enum class TextureKind : uint8_t { kImage, kChecker };
+enum class TextureWrap : uint8_t { kRepeat, kClamp, kMirror };
+enum class TextureFilter : uint8_t { kNearest, kLinear, kCubic };
+/// Where a checker's cells are laid out: texture coordinates or world space.
+enum class CheckerSpace : uint8_t { kUv, kWorld };
+
+struct Texture {
+  TextureKind kind = TextureKind::kImage;
+  /// Image: a file path, or (embedded glTF images) a unique name for `embedded`.
+  std::string file;
+  /// The encoded bytes (PNG/JPEG) of an image that lives inside a scene file.
+  std::shared_ptr<const std::vector<unsigned char>> embedded;
+  std::string embedded_format;  ///< "png" or "jpeg", when embedded
+  /// Where the reference came from (scene file and JSON pointer or line), for errors.
+  std::string referenced_by;
+  TextureWrap wrap_s = TextureWrap::kRepeat, wrap_t = TextureWrap::kRepeat;
+  TextureFilter filter = TextureFilter::kLinear;
+  bool mipmap = true;  ///< trilinear between MIP levels chosen from the ray footprint
+  /// Colour data: 8- and 16-bit images are then decoded from sRGB; float images are linear.
+  bool srgb = true;
+  /// uv' = uv_matrix * (u, v, 1): scale, rotation and offset (glTF KHR_texture_transform, MTL
+  /// -s/-o).
+  glm::mat3 uv_matrix{1.f};
+  /// OBJ, and our generated coordinates, put v = 0 at the bottom of the image;
+  /// glTF puts it at the top, as OIIO's t does.
+  bool flip_v = true;
+  // Checker.
+  Color checker_a{0.9f}, checker_b{0.1f};
+  float checker_size = 1.f;  ///< cell edge, in uv units or world units
+  CheckerSpace checker_space = CheckerSpace::kWorld;
+};
+
+}  // namespace whitted
