@@ -500,6 +500,9 @@ class GltfLoader {
     const bool external = !img.uri.empty() && img.uri.rfind("data:", 0) != 0;
     if (external) {
       tex.file = resolve_relative(path_, img.uri);
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(tex.file, ec))
+        fail(ip + "/uri", "image '" + tex.file + "' does not exist");
     } else {
       if (img.image.empty()) fail(ip, "image has no data");
       tex.file = path_ + "#images/" + std::to_string(t.source);

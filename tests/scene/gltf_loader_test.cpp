@@ -1,0 +1,437 @@
+#include "scene/io/gltf_loader.h"
+
+#include "image/image_io.h"
+#include "render/renderer.h"
+#include "scene/io/load.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <fstream>
+
+namespace whitted {
+namespace {
+
+using nlohmann::json;
+
+std::string base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    uint32_t v = (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8) | uint8_t(bytes[i + 2]);
+    for (int s = 18; s >= 0; s -= 6) out += k[(v >> s) & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    uint32_t v = uint8_t(bytes[i]) << 16;
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == bytes.size()) {
+    uint32_t v = (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8);
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += k[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+template <class T>
+void append(std::string& buf, const std::vector<T>& v) {
+  const size_t at = buf.size();
+  buf.resize(at + v.size() * sizeof(T));
+  std::memcpy(buf.data() + at, v.data(), v.size() * sizeof(T));
+}
+
+/// A glTF document with one triangle-pair mesh (a unit quad in z = 0, normals +z,
+/// uvs) in an embedded buffer: accessors 0 positions, 1 normals, 2 uvs, 3 indices.
+json quad_document() {
+  std::string buf;
+  append(buf, std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
+  append(buf, std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+  append(buf, std::vector<float>{0, 1, 1, 1, 1, 0, 0, 0});
+  append(buf, std::vector<uint16_t>{0, 1, 2, 0, 2, 3});
+  json d;
+  d["asset"] = {{"version", "2.0"}};
+  d["buffers"] = json::array({{{"byteLength", buf.size()},
+                               {"uri", "data:application/octet-stream;base64," + base64(buf)}}});
+  d["bufferViews"] = json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+                                  {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 48}},
+                                  {{"buffer", 0}, {"byteOffset", 96}, {"byteLength", 32}},
+                                  {{"buffer", 0}, {"byteOffset", 128}, {"byteLength", 12}}});
+  d["accessors"] =
+      json::array({{{"bufferView", 0},
+                    {"componentType", 5126},
+                    {"count", 4},
+                    {"type", "VEC3"},
+                    {"min", {0, 0, 0}},
+                    {"max", {1, 1, 0}}},
+                   {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+                   {{"bufferView", 2}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
+                   {{"bufferView", 3}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}});
+  d["meshes"] = json::array(
+      {{{"primitives",
+         json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}},
+                       {"indices", 3}}})}}});
+  d["nodes"] = json::array({{{"mesh", 0}}});
+  d["scenes"] = json::array({{{"nodes", {0}}}});
+  d["scene"] = 0;
+  return d;
+}
+
+Scene load_doc(const test::TempDir& dir, const json& d, const LoadOptions& o = {}) {
+  return load_scene(dir.write("s.gltf", d.dump()), o);
+}
+
+DVec3 world_position(const Scene& s, size_t i) {
+  return DVec3(s.geometry.positions[i]) + s.origin;
+}
+
+TEST(GltfMaterial, OpaqueDielectricIsDiffuseWithAFaintMirror) {
+  GltfMaterialParams p;
+  p.base_color = Color(0.8f, 0.4f, 0.2f);
+  p.metallic = 0.f;
+  p.roughness = 0.5f;
+  Material m = classify_gltf_material(p);
+  EXPECT_FLOAT_EQ(m.diffuse.r, 0.8f);
+  EXPECT_FLOAT_EQ(m.diffuse.g, 0.4f);
+  EXPECT_NEAR(m.specular.r, 0.04f, 1e-6f);  // F0 of ior 1.5
+  EXPECT_NEAR(m.reflective.r, 0.04f * 0.25f, 1e-6f);
+  EXPECT_FALSE(m.is_transmissive());
+  EXPECT_EQ(m.specular_model, SpecularModel::kBlinn);
+  // Rougher means a broader highlight.
+  p.roughness = 0.9f;
+  EXPECT_LT(classify_gltf_material(p).shininess, m.shininess);
+}
+
+TEST(GltfMaterial, SmoothMetalIsATintedMirror) {
+  GltfMaterialParams p;
+  p.base_color = Color(1.f, 0.8f, 0.3f);
+  p.metallic = 1.f;
+  p.roughness = 0.f;
+  Material m = classify_gltf_material(p);
+  EXPECT_FLOAT_EQ(m.diffuse.r, 0.f);
+  EXPECT_FLOAT_EQ(m.reflective.g, 0.8f);
+  // metallic = 1 is opaque whatever transmission says.
+  p.transmission = 1.f;
+  EXPECT_FALSE(classify_gltf_material(p).is_transmissive());
+}
+
+TEST(GltfMaterial, TransmissionWithoutVolumeIsThinWalled) {
+  GltfMaterialParams p;
+  p.base_color = Color(0.9f, 0.5f, 0.5f);
+  p.metallic = 0.f;
+  p.roughness = 0.f;
+  p.transmission = 1.f;
+  Material m = classify_gltf_material(p);
+  EXPECT_TRUE(m.thin_walled);
+  EXPECT_TRUE(m.fresnel);
+  EXPECT_FLOAT_EQ(m.transmissive.g, 0.5f);  // tinted by baseColor
+  EXPECT_FLOAT_EQ(m.diffuse.r, 0.f);
+  EXPECT_FLOAT_EQ(m.ior, 1.5f);
+  EXPECT_FLOAT_EQ(max_component(m.absorption), 0.f);
+}
+
+TEST(GltfMaterial, TransmissionWithVolumeRefractsAndAbsorbs) {
+  GltfMaterialParams p;
+  p.metallic = 0.f;
+  p.roughness = 0.f;
+  p.transmission = 1.f;
+  p.thickness = 1.f;
+  p.ior = 1.33f;
+  p.attenuation_color = Color(0.5f, 1.f, 0.25f);
+  p.attenuation_distance = 2.f;
+  Material m = classify_gltf_material(p);
+  EXPECT_FALSE(m.thin_walled);
+  EXPECT_FLOAT_EQ(m.ior, 1.33f);
+  // Beer-Lambert: after attenuationDistance the light is attenuationColor.
+  EXPECT_NEAR(std::exp(-m.absorption.r * 2.f), 0.5f, 1e-6f);
+  EXPECT_NEAR(m.absorption.g, 0.f, 1e-6f);
+  EXPECT_NEAR(std::exp(-m.absorption.b * 2.f), 0.25f, 1e-6f);
+}
+
+TEST(GltfLoader, NestedNodeTransformsPlaceTheMesh) {
+  test::TempDir dir;
+  json d = quad_document();
+  // Root: translate (10, 0, 0) and scale 2; child: rotate 90 degrees about z by a matrix.
+  d["nodes"] =
+      json::array({{{"children", {1}}, {"translation", {10, 0, 0}}, {"scale", {2, 2, 2}}},
+                   {{"matrix", {0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1}}, {"mesh", 0}}});
+  Scene s = load_doc(dir, d);
+  ASSERT_EQ(s.geometry.triangle_count(), 2u);
+  // Vertex (1, 0, 0): rotated to (0, 1, 0), moved to (0, 1, 5), scaled and translated.
+  const DVec3 p1 = world_position(s, 1);
+  EXPECT_NEAR(p1.x, 10.0, 1e-5);
+  EXPECT_NEAR(p1.y, 2.0, 1e-5);
+  EXPECT_NEAR(p1.z, 10.0, 1e-5);
+  ASSERT_EQ(s.geometry.vertex_normals.size(), 4u);
+  EXPECT_NEAR(s.geometry.vertex_normals[0].z, 1.f, 1e-6f);
+  ASSERT_EQ(s.geometry.vertex_uvs.size(), 4u);
+  EXPECT_FLOAT_EQ(s.geometry.vertex_uvs[2].x, 1.f);
+  EXPECT_FLOAT_EQ(s.geometry.vertex_uvs[2].y, 0.f);
+}
+
+TEST(GltfLoader, NonIndexedAndStripPrimitives) {
+  test::TempDir dir;
+  json d = quad_document();
+  json strip = {{"attributes", {{"POSITION", 0}}}, {"mode", 5}};
+  json list = {{"attributes", {{"POSITION", 0}}}};  // 4 vertices: not a whole triangle list
+  d["meshes"][0]["primitives"] = json::array({strip});
+  Scene s = load_doc(dir, d);
+  EXPECT_EQ(s.geometry.triangle_count(), 2u);  // a strip of 4 vertices
+  d["meshes"][0]["primitives"] = json::array({list});
+  try {
+    load_doc(dir, d);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/meshes/0/primitives/0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GltfLoader, CamerasBySelectionAndDefaultFraming) {
+  test::TempDir dir;
+  json d = quad_document();
+  d["cameras"] = json::array(
+      {{{"type", "perspective"},
+        {"name", "wide"},
+        {"perspective", {{"yfov", 1.0}, {"znear", 0.1}, {"aspectRatio", 2.0}}}},
+       {{"type", "orthographic"},
+        {"name", "plan"},
+        {"orthographic", {{"xmag", 3.0}, {"ymag", 1.5}, {"znear", 0.1}, {"zfar", 100}}}}});
+  d["nodes"] = json::array({{{"mesh", 0}},
+                            {{"camera", 0}, {"name", "cam-a"}, {"translation", {0.5, 0.5, 4}}},
+                            {{"camera", 1}, {"name", "cam-b"}, {"translation", {0.5, 0.5, 9}}}});
+  d["scenes"][0]["nodes"] = {0, 1, 2};
+  Scene a = load_doc(dir, d);
+  EXPECT_EQ(a.camera.type, CameraType::kPerspective);
+  EXPECT_NEAR(a.camera.fov_y_deg, 1.0 * 180.0 / kPi, 1e-4);
+  EXPECT_NEAR(a.origin.z, 4.0, 1e-9);  // the eye is the floating origin
+  EXPECT_NEAR(a.camera.forward.z, -1.f, 1e-6f);
+  EXPECT_EQ(a.image.width, 960);  // aspectRatio 2 at 480 rows
+  LoadOptions by_name;
+  by_name.camera = "plan";
+  Scene b = load_doc(dir, d, by_name);
+  EXPECT_EQ(b.camera.type, CameraType::kOrthographic);
+  EXPECT_FLOAT_EQ(b.camera.ortho_height, 3.f);
+  LoadOptions by_index;
+  by_index.camera = "1";
+  EXPECT_NEAR(load_doc(dir, d, by_index).origin.z, 9.0, 1e-9);
+  LoadOptions bad;
+  bad.camera = "7";
+  EXPECT_THROW(load_doc(dir, d, bad), InputError);
+  // No camera: the default framing, with a warning.
+  Scene none = load_doc(dir, quad_document());
+  bool warned = false;
+  for (const std::string& w : none.warnings.messages)
+    warned |= w.find("no camera") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+TEST(GltfLoader, PunctualLightsFollowTheSpec) {
+  test::TempDir dir;
+  json d = quad_document();
+  d["extensionsUsed"] = {"KHR_lights_punctual"};
+  d["extensions"]["KHR_lights_punctual"]["lights"] = json::array(
+      {{{"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 10.0}, {"range", 4.0}},
+       {{"type", "spot"}, {"spot", {{"innerConeAngle", 0.2}, {"outerConeAngle", 0.5}}}},
+       {{"type", "directional"}, {"intensity", 2.0}}});
+  d["nodes"] = json::array(
+      {{{"mesh", 0}},
+       {{"translation", {1, 2, 3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
+       {{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}},
+       // Rotated -90 degrees about x: local -z becomes world -y (pointing down).
+       {{"rotation", {-0.70710678, 0, 0, 0.70710678}},
+        {"extensions", {{"KHR_lights_punctual", {{"light", 2}}}}}}});
+  d["scenes"][0]["nodes"] = {0, 1, 2, 3};
+  Scene s = load_doc(dir, d);
+  ASSERT_EQ(s.lights.size(), 3u);
+  const Light& point = s.lights[0];
+  EXPECT_EQ(point.type, LightType::kPoint);
+  EXPECT_NEAR(point.radiance.g, 10.f * 0.5f / kPi, 1e-5f);  // candela through the 1/pi
+  EXPECT_EQ(point.attenuation, Vec3(0.f, 0.f, 1.f));        // inverse square
+  EXPECT_FLOAT_EQ(point.range, 4.f);
+  EXPECT_NEAR(DVec3(point.position).x + s.origin.x, 1.0, 1e-5);
+  const Light& spot = s.lights[1];
+  EXPECT_EQ(spot.type, LightType::kSpot);
+  EXPECT_EQ(spot.spot_falloff, SpotFalloff::kLinearSquared);
+  EXPECT_NEAR(spot.cos_inner, std::cos(0.2f), 1e-6f);
+  EXPECT_NEAR(spot.cos_outer, std::cos(0.5f), 1e-6f);
+  EXPECT_NEAR(spot.direction.z, -1.f, 1e-6f);
+  const Light& sun = s.lights[2];
+  EXPECT_EQ(sun.type, LightType::kDirectional);
+  EXPECT_NEAR(sun.direction.y, -1.f, 1e-5f);
+  // A file without lights gets the default one, with a warning.
+  Scene dark = load_doc(dir, quad_document());
+  EXPECT_EQ(dark.lights.size(), 1u);
+}
+
+TEST(GltfLoader, MaterialsAndUnsupportedExtensions) {
+  test::TempDir dir;
+  json d = quad_document();
+  d["extensionsUsed"] = {"KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_ior",
+                         "KHR_materials_sheen"};
+  d["materials"] = json::array(
+      {{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0.0}}},
+        {"extensions",
+         {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+          {"KHR_materials_ior", {{"ior", 1.7}}},
+          {"KHR_materials_volume",
+           {{"thicknessFactor", 0.5},
+            {"attenuationColor", {0.5, 0.5, 0.5}},
+            {"attenuationDistance", 1.0}}}}}}});
+  d["meshes"][0]["primitives"][0]["material"] = 0;
+  Scene s = load_doc(dir, d);
+  const Material& m = s.materials[s.geometry.tri_material[0]];
+  EXPECT_TRUE(m.is_transmissive());
+  EXPECT_FALSE(m.thin_walled);
+  EXPECT_FLOAT_EQ(m.ior, 1.7f);
+  EXPECT_NEAR(m.absorption.r, std::log(2.f), 1e-5f);
+  int sheen = 0;
+  for (const std::string& w : s.warnings.messages)
+    sheen += w.find("KHR_materials_sheen") != std::string::npos;
+  EXPECT_EQ(sheen, 1);
+  // A required extension we cannot honour is an error, not a wrong picture.
+  d["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  EXPECT_THROW(load_doc(dir, d), InputError);
+}
+
+TEST(GltfLoader, EmbeddedBaseColourTextureReachesThePixels) {
+  test::TempDir dir;
+  // A 2x1 PNG: left half pure red, right half pure blue.
+  Film tex(2, 1);
+  tex.set(0, 0, Color(1.f, 0.f, 0.f));
+  tex.set(1, 0, Color(0.f, 0.f, 1.f));
+  const std::string png = dir.file("tex.png");
+  write_image(png, tex, ImageMetadata{});
+  const std::string bytes = read_file(png);
+  json d = quad_document();
+  d["images"] = json::array({{{"uri", "data:image/png;base64," + base64(bytes)}}});
+  d["samplers"] = json::array({{{"magFilter", 9728}, {"minFilter", 9728}}});
+  d["textures"] = json::array({{{"source", 0}, {"sampler", 0}}});
+  d["materials"] = json::array({{{"pbrMetallicRoughness",
+                                  {{"baseColorTexture", {{"index", 0}}},
+                                   {"metallicFactor", 0.0},
+                                   {"roughnessFactor", 1.0}}}}});
+  d["meshes"][0]["primitives"][0]["material"] = 0;
+  d["cameras"] = json::array(
+      {{{"type", "orthographic"},
+        {"orthographic", {{"xmag", 0.5}, {"ymag", 0.5}, {"znear", 0.1}, {"zfar", 10}}}}});
+  d["nodes"] = json::array({{{"mesh", 0}}, {{"camera", 0}, {"translation", {0.5, 0.5, 2}}}});
+  d["scenes"][0]["nodes"] = {0, 1};
+  d["extensionsUsed"] = {"KHR_lights_punctual"};
+  d["extensions"]["KHR_lights_punctual"]["lights"] =
+      json::array({{{"type", "directional"}, {"intensity", kPi}}});
+  d["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  d["scenes"][0]["nodes"].push_back(2);
+  Scene s = load_doc(dir, d);
+  s.image = {8, 8};
+  ASSERT_EQ(s.textures.size(), 1u);
+  RenderOptions o;
+  o.accel = "list";
+  RenderResult r = render(s, o);
+  const Color left = r.film.at(1, 4), right = r.film.at(6, 4);
+  EXPECT_GT(left.r, 0.5f);
+  EXPECT_LT(left.b, 0.05f);
+  EXPECT_GT(right.b, 0.5f);
+  EXPECT_LT(right.r, 0.05f);
+}
+
+TEST(GltfLoader, BadFilesGiveTheFileAndPointer) {
+  test::TempDir dir;
+  auto expect_error = [&](const json& d, const std::string& needle) {
+    try {
+      load_doc(dir, d);
+      ADD_FAILURE() << "expected an error mentioning " << needle;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("s.gltf"), std::string::npos) << e.what();
+    }
+  };
+  json d = quad_document();
+  d["accessors"][0]["count"] = 400;  // runs past its buffer view
+  expect_error(d, "/accessors/0");
+  d = quad_document();
+  d["bufferViews"][3]["byteLength"] = 4000;
+  expect_error(d, "/bufferViews/3");
+  d = quad_document();
+  d["nodes"] = json::array({{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}});
+  expect_error(d, "cycle");
+  d = quad_document();
+  d["meshes"][0]["primitives"][0]["material"] = 5;
+  expect_error(d, "/meshes/0/primitives/0/material");
+  d = quad_document();
+  d["buffers"][0]["uri"] = "missing.bin";
+  expect_error(d, "missing.bin");
+  d = quad_document();
+  d["images"] = json::array({{{"uri", "nowhere.png"}}});
+  d["textures"] = json::array({{{"source", 0}}});
+  d["materials"] =
+      json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+  d["meshes"][0]["primitives"][0]["material"] = 0;
+  expect_error(d, "nowhere.png");
+  EXPECT_THROW(load_scene(dir.write("empty.gltf", "")), InputError);
+  EXPECT_THROW(load_scene(dir.write("bad.gltf", "{\"asset\": ")), InputError);
+}
+
+TEST(GltfLoader, TruncatedAndCorruptBinaryFilesAreRejected) {
+  test::TempDir dir;
+  const std::string json_text = quad_document().dump();
+  std::string chunk = json_text;
+  while (chunk.size() % 4) chunk += ' ';
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string good = "glTF" + u32(2) + u32(static_cast<uint32_t>(12 + 8 + chunk.size())) +
+                           u32(static_cast<uint32_t>(chunk.size())) + "JSON" + chunk;
+  {
+    std::ofstream(dir.file("good.glb"), std::ios::binary) << good;
+    EXPECT_EQ(load_scene(dir.file("good.glb")).geometry.triangle_count(), 2u);
+  }
+  std::string wrong_chunk = good;
+  const uint32_t huge = 0x7fffff00u;
+  std::memcpy(wrong_chunk.data() + 12, &huge, 4);
+  std::ofstream(dir.file("chunk.glb"), std::ios::binary) << wrong_chunk;
+  EXPECT_THROW(load_scene(dir.file("chunk.glb")), InputError);
+  std::ofstream(dir.file("short.glb"), std::ios::binary) << good.substr(0, good.size() / 2);
+  EXPECT_THROW(load_scene(dir.file("short.glb")), InputError);
+  std::ofstream(dir.file("tiny.glb"), std::ios::binary) << "glTF";
+  EXPECT_THROW(load_scene(dir.file("tiny.glb")), InputError);
+}
+
+TEST(GltfLoader, CommandLineExitsTwoAndWritesNothing) {
+  test::TempDir dir;
+  json d = quad_document();
+  d["accessors"][3]["count"] = 600;
+  const std::string scene = dir.write("bad.gltf", d.dump());
+  const std::string out = dir.file("out.png");
+  test::AppRun r = test::run_whitted({"render", scene, "-o", out, "-q"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.gltf"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  test::AppRun cam = test::run_whitted(
+      {"render", dir.write("ok.gltf", quad_document().dump()), "-o", out, "--camera", "x", "-q"});
+  EXPECT_EQ(cam.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(GltfLoader, SharedDragonHasTheDocumentedTriangleCountAndBounds) {
+  const std::string path = test::source_path("../shared/scenes/meshes/dragon-attenuation.glb");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared meshes not present";
+  Scene s = load_scene(path);
+  EXPECT_EQ(s.geometry.triangle_count(), 91216u);  // ../shared/scenes/meshes/README.md
+  DVec3 lo(INFINITY), hi(-INFINITY);
+  for (size_t i = 0; i < s.geometry.positions.size(); ++i) {
+    lo = glm::min(lo, world_position(s, i));
+    hi = glm::max(hi, world_position(s, i));
+  }
+  EXPECT_NEAR(lo.x, -1.76168, 1e-4);
+  EXPECT_NEAR(hi.y, 2.00996, 1e-4);
+  EXPECT_NEAR(hi.z, 0.78783, 1e-4);
+  const Material& m = s.materials[s.geometry.tri_material[0]];
+  EXPECT_TRUE(m.is_transmissive());
+  EXPECT_GT(m.absorption.b, m.absorption.r);  // amber: blue is absorbed fastest
+}
+
+}  // namespace
+}  // namespace whitted
