@@ -18,6 +18,7 @@ add_executable(whitted_tests
   render/medium_stack_test.cpp
   render/render_test.cpp
   render/sampler_test.cpp
+  render/spd_sampling_test.cpp
   render/texture_test.cpp
   scene/gltf_loader_test.cpp
   scene/json_loader_test.cpp

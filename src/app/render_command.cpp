@@ -60,6 +60,8 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--seed", a.seed, "Seed of the sample positions");
   cmd->add_option("--stats", a.stats_path, "Write render statistics as JSON to this file");
+  cmd->add_flag("--spd-sampling", a.spd_sampling,
+                "Trace the SPD's (w+1) x (h+1) pixel-corner rays and average four per pixel");
   cmd->add_flag("-q,--quiet", a.quiet, "No progress bar and no summary line");
   return cmd;
 }
@@ -90,6 +92,8 @@ int run_render(const RenderArgs& a) {
     parse_accelerator_list(a.versus);
   }
 
+  if (a.spd_sampling && a.spp > 0)
+    throw InputError("--spd-sampling: traces one ray per pixel corner; do not combine with --spp");
   LoadOptions load_options;
   load_options.camera = a.camera;
   Scene scene = load_scene(a.scene, load_options);
@@ -102,6 +106,7 @@ int run_render(const RenderArgs& a) {
                      std::to_string(scene.image.height) + " pixels exceeds the limit of " +
                      std::to_string(kMaxImagePixels));
   if (a.spp > 0) scene.settings.spp = a.spp;
+  if (a.spd_sampling) scene.settings.spd_ray_tree = true;
   if (a.max_depth >= 0) scene.settings.max_depth = a.max_depth;
   if (a.min_contribution >= 0)
     scene.settings.min_contribution = static_cast<float>(a.min_contribution);
@@ -112,6 +117,7 @@ int run_render(const RenderArgs& a) {
   options.accel = a.accel;
   options.accel_options = accel_options;
   options.cost = cost;
+  options.corner_sampling = a.spd_sampling;
   options.threads = a.threads;
   options.seed = a.seed;
   options.progress = [&bar](int done, int total) { bar.update(done, total); };

@@ -24,6 +24,7 @@ struct RenderArgs {
   int threads = 0;
   uint64_t seed = 0;
   bool quiet = false;
+  bool spd_sampling = false;
   std::string command_line;
 };
 

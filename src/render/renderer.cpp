@@ -78,6 +78,52 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
   for (const RayCounters& c : tile_counters) result.counters += c;
 }
 
+/// SPD sampling (../shared/scenes/spd/README.md): one ray per pixel corner,
+/// traced once however many pixels share it; rows in parallel, so the result
+/// does not depend on the thread count.
+template <bool kCount>
+void render_corners(const Scene& scene, const RenderOptions& options,
+                    const SceneIntersector& intersector, const TextureSampler* textures,
+                    RenderResult& result) {
+  const int w = scene.image.width, h = scene.image.height;
+  const float aspect = static_cast<float>(w) / static_cast<float>(h);
+  const float spread =
+      scene.camera.type == CameraType::kPerspective
+          ? 2.f * std::tan(static_cast<float>(scene.camera.fov_y_deg * kPi / 360.0)) / h
+          : scene.camera.ortho_height / h;
+  const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan, textures, spread);
+  const size_t cw = static_cast<size_t>(w) + 1;
+  std::vector<Color> corners(cw * (static_cast<size_t>(h) + 1));
+  std::vector<float> corner_cost(kCount ? corners.size() : 0);
+  std::vector<RayCounters> row_counters(static_cast<size_t>(h) + 1);
+  std::atomic<int> done{0};
+  tbb::parallel_for(tbb::blocked_range<int>(0, h + 1, 1), [&](const tbb::blocked_range<int>& r) {
+    set_denormal_modes();
+    for (int y = r.begin(); y != r.end(); ++y) {
+      for (int x = 0; x <= w; ++x) {
+        TraceContext ctx;
+        const Ray ray =
+            scene.camera.generate(static_cast<float>(x) / w, static_cast<float>(y) / h, aspect);
+        corners[y * cw + x] = integrator.trace_camera(ray, ctx);
+        row_counters[static_cast<size_t>(y)] += ctx.counters;
+        if (kCount) corner_cost[y * cw + x] = static_cast<float>(ctx.cost.cost());
+      }
+      const int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (options.progress) options.progress(finished, h + 1);
+    }
+  });
+  if (kCount) result.cost.assign(static_cast<size_t>(w) * h, 0.f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t a = y * cw + x, b = a + cw;
+      result.film.set(x, y, 0.25f * (corners[a] + corners[a + 1] + corners[b] + corners[b + 1]));
+      if (kCount)
+        result.cost[static_cast<size_t>(y) * w + x] =
+            0.25f * (corner_cost[a] + corner_cost[a + 1] + corner_cost[b] + corner_cost[b + 1]);
+    }
+  for (const RayCounters& c : row_counters) result.counters += c;
+}
+
 }  // namespace
 
 RenderResult render(const Scene& scene, const RenderOptions& options) {
@@ -102,7 +148,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
 
   t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
-    if (options.cost)
+    if (options.corner_sampling && options.cost)
+      render_corners<true>(scene, options, intersector, textures.get(), result);
+    else if (options.corner_sampling)
+      render_corners<false>(scene, options, intersector, textures.get(), result);
+    else if (options.cost)
       render_tiles<true>(scene, options, intersector, textures.get(), result);
     else
       render_tiles<false>(scene, options, intersector, textures.get(), result);

@@ -23,6 +23,9 @@ struct RenderOptions {
   int threads = 0;  ///< 0: all hardware threads
   uint64_t seed = 0;
   int tile_size = 16;
+  /// The SPD's sampling: (w+1) x (h+1) rays through the pixel corners, each
+  /// pixel the average of its four, shared with its neighbours (spp ignored).
+  bool corner_sampling = false;
   /// Called with (tiles done, tiles total) from worker threads, at most once per tile.
   std::function<void(int, int)> progress;
 };

@@ -125,7 +125,8 @@ template <bool kCount>
 void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k,
                                       Color weight, float travelled, const MediumStack& media,
                                       TraceContext& ctx, Color& out) const {
-  if (!(max_component(k) > 0.f)) return;
+  if (!(max_component(k) > 0.f) && !(scene_.settings.spd_ray_tree && kind == RayKind::kReflection))
+    return;
   const Color w = weight * k;
   if (max_component(w) < scene_.settings.min_contribution) return;
   ctx.counters.count(kind);
@@ -222,7 +223,7 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       spawn(o, *t, RayKind::kRefraction, depth, kt, weight, next_travelled, next, ctx, c);
     }
   }
-  if (max_component(kr) > 0.f) {
+  if (max_component(kr) > 0.f || (scene_.settings.spd_ray_tree && m.is_transmissive())) {
     Vec3 r = reflect(wo, ns);
     if (glm::dot(r, n) <= 0.f) r = reflect(wo, n);  // a shading normal must not send it inside
     Vec3 o = offset_ray_origin(s.p, s.p_error, n, r);

@@ -20,6 +20,10 @@ struct RenderSettings {
   Color background{0.f};
   Color ambient{0.f};
   bool transmissive_shadows = false;
+  /// The SPD's ray tree (../shared/scenes/spd/README.md): a transmitting surface
+  /// also spawns a reflection ray, even of zero weight. Set by --spd-sampling so
+  /// ray counts compare with the SPD table; it changes no pixel.
+  bool spd_ray_tree = false;
 };
 
 struct ImageSize {
