@@ -13,6 +13,7 @@ add_library(whitted_core STATIC
   app/app.cpp
   app/bench_command.cpp
   app/check_command.cpp
+  app/info_command.cpp
   app/progress.cpp
   app/render_command.cpp
   app/stats_json.cpp

@@ -1,5 +1,7 @@
 #include "app/app.h"
 
+#include "app/info_command.h"
+
 #include "app/lab_commands.h"
 #include "app/render_command.h"
 #include "app/version.h"
@@ -31,6 +33,8 @@ int run_app(int argc, const char* const* argv) {
   CLI::App* check_cmd = add_check_command(app, check_args);
   BenchArgs bench_args;
   CLI::App* bench_cmd = add_bench_command(app, bench_args);
+  InfoArgs info_args;
+  CLI::App* info_cmd = add_info_command(app, info_args);
 
   try {
     app.parse(argc, argv);
@@ -50,6 +54,7 @@ int run_app(int argc, const char* const* argv) {
     if (render_cmd->parsed()) return run_render(render_args);
     if (check_cmd->parsed()) return run_check(check_args);
     if (bench_cmd->parsed()) return run_bench(bench_args);
+    if (info_cmd->parsed()) return run_info(info_args);
   } catch (const InputError& e) {
     std::fprintf(stderr, "whitted: %s\n", e.what());
     return kExitBadInput;

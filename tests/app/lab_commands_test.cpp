@@ -3,6 +3,7 @@
 #include "accel/accelerator.h"
 #include "app/app.h"
 #include "image/image_io.h"
+#include "scene/io/load.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -179,6 +180,45 @@ TEST(RenderAccel, CostAovWritesAChannelAHeatmapAndADifference) {
   EXPECT_EQ(
       test::run_whitted({"render", scene, "-o", out, "--accel-opt", "bvh.binz=3", "-q"}).exit_code,
       kExitBadInput);
+}
+
+}  // namespace
+}  // namespace whitted
+
+namespace whitted {
+namespace {
+
+TEST(InfoCommand, SummarisesWhatWasLoaded) {
+  test::TempDir dir;
+  const std::string scene = dir.write("s.json", R"({"camera": {"type": "perspective",
+      "eye": [0,0,5], "look_at": [0,0,0]},
+    "materials": {"glass": {"transmissive": 0.9, "ior": 1.5},
+                  "floor": {"diffuse_checker": {"size": 1}}},
+    "lights": [{"type": "point", "position": [1,2,3]}, {"type": "directional", "direction": [0,-1,0]}],
+    "objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "glass"},
+                {"type": "plane", "point": [0,-1,0], "normal": [0,1,0], "material": "floor"},
+                {"type": "mesh", "positions": [0,0,0, 1,0,0, 0,1,0], "indices": [0,1,2]}]})");
+  const std::string out = dir.file("info.json");
+  test::AppRun r = test::run_whitted({"info", scene, "--json", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_file(out));
+  EXPECT_EQ(j["primitives"]["triangles"], 1);
+  EXPECT_EQ(j["primitives"]["spheres"], 1);
+  EXPECT_EQ(j["primitives"]["planes"], 1);
+  EXPECT_EQ(j["lights"].size(), 2u);
+  EXPECT_EQ(j["materials"].size(), 3u);
+  for (const auto& m : j["materials"]) {
+    if (m["name"] == "glass") EXPECT_EQ(m["role"], "refractive");
+    if (m["name"] == "floor") EXPECT_EQ(m["role"], "diffuse, textured");
+  }
+  EXPECT_EQ(j["textures"].size(), 1u);
+  EXPECT_NEAR(j["bounds"]["hi"][1].get<double>(), 1.0, 1e-5);
+  EXPECT_NEAR(j["camera"]["eye"][2].get<double>(), 5.0, 1e-9);
+  // Bad input: exit 2 and nothing written.
+  test::AppRun bad =
+      test::run_whitted({"info", dir.file("missing.json"), "--json", dir.file("x.json")});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.json")));
 }
 
 }  // namespace
