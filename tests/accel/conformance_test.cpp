@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <random>
 #include <sstream>
 
@@ -90,10 +92,12 @@ TEST_P(Conformance, EmbreeAgreesOnNearlyEveryRay) {
 INSTANTIATE_TEST_SUITE_P(Scenes, Conformance,
                          testing::Values("showcase", "cornell", "whitted1980", "soup"));
 
-TEST(Conformance, SharedBunnyAgainstListAndEmbree) {
-  const std::string bunny = std::string(WHITTED_SHARED_DIR) + "/scenes/meshes/stanford-bunny.obj";
-  if (!std::filesystem::exists(bunny)) GTEST_SKIP() << "../shared/scenes/meshes not present";
-  Scene scene = load_scene(bunny);
+class SharedMeshConformance : public testing::TestWithParam<std::string> {};
+
+TEST_P(SharedMeshConformance, AgainstListAndEmbree) {
+  const std::string path = std::string(WHITTED_SHARED_DIR) + "/scenes/meshes/" + GetParam();
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "../shared/scenes/meshes not present";
+  Scene scene = load_scene(path);
   CheckOptions opt;
   opt.rays = 20000;
   const SceneIntersector reference(scene.geometry, build_accelerator("bvh", scene.geometry));
@@ -104,6 +108,15 @@ TEST(Conformance, SharedBunnyAgainstListAndEmbree) {
   CheckResult vs_embree = cross_check(scene, sets, "bvh", "embree", opt);
   EXPECT_GE(double(vs_embree.agree) / double(vs_embree.rays), 0.9999);
 }
+
+// An OBJ and a binary glTF (node transform, KHR material extensions) from other tools.
+INSTANTIATE_TEST_SUITE_P(Meshes, SharedMeshConformance,
+                         testing::Values("stanford-bunny.obj", "dragon-attenuation.glb"),
+                         [](const testing::TestParamInfo<std::string>& param) {
+                           std::string n = param.param.substr(0, param.param.find('.'));
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
 
 }  // namespace
 }  // namespace whitted

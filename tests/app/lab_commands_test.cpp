@@ -208,8 +208,12 @@ TEST(InfoCommand, SummarisesWhatWasLoaded) {
   EXPECT_EQ(j["lights"].size(), 2u);
   EXPECT_EQ(j["materials"].size(), 3u);
   for (const auto& m : j["materials"]) {
-    if (m["name"] == "glass") EXPECT_EQ(m["role"], "refractive");
-    if (m["name"] == "floor") EXPECT_EQ(m["role"], "diffuse, textured");
+    if (m["name"] == "glass") {
+      EXPECT_EQ(m["role"], "refractive");
+    }
+    if (m["name"] == "floor") {
+      EXPECT_EQ(m["role"], "diffuse, textured");
+    }
   }
   EXPECT_EQ(j["textures"].size(), 1u);
   EXPECT_NEAR(j["bounds"]["hi"][1].get<double>(), 1.0, 1e-5);
