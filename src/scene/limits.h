@@ -12,7 +12,8 @@ inline constexpr int64_t kMaxImagePixels = int64_t{1} << 28;
 inline constexpr int kMaxSpp = 1 << 16;
 inline constexpr int kMaxDepth = 256;
 inline constexpr int kMaxIncludeDepth = 32;
-/// Elements in one glTF accessor: 2^28 vertices is far past any mesh we can hold.
-inline constexpr int64_t kMaxGltfElements = int64_t{1} << 28;
+/// Numbers in one glTF accessor (count x components): 2^26 bounds what an accessor
+/// without a buffer view (zeros plus sparse values) allocates to 512 MB.
+inline constexpr int64_t kMaxGltfElements = int64_t{1} << 26;
 
 }  // namespace whitted

@@ -354,6 +354,13 @@ TEST(GltfLoader, BadFilesGiveTheFileAndPointer) {
   d["accessors"][0]["count"] = 400;  // runs past its buffer view
   expect_error(d, "/accessors/0");
   d = quad_document();
+  d["accessors"][0]["count"] = 2000000000;  // a lying count is refused before any allocation
+  expect_error(d, "/accessors/0");
+  d = quad_document();
+  d["accessors"][0].erase("bufferView");  // all zeros, and far too many of them
+  d["accessors"][0]["count"] = 100000000;
+  expect_error(d, "/accessors/0/count");
+  d = quad_document();
   d["bufferViews"][3]["byteLength"] = 4000;
   expect_error(d, "/bufferViews/3");
   d = quad_document();

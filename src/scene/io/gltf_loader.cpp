@@ -240,24 +240,34 @@ class GltfLoader {
       fail(p + "/componentType", std::string("unsupported component type ") +
                                      std::to_string(a.componentType) + " for " + what);
     const int comps = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
-    if (a.count > static_cast<size_t>(kMaxGltfElements))
-      fail(p + "/count", "more than " + std::to_string(kMaxGltfElements) + " elements");
+    if (a.count > static_cast<size_t>(kMaxGltfElements / comps))
+      fail(p + "/count",
+           "more than " + std::to_string(kMaxGltfElements) + " numbers in one accessor");
+    if (a.bufferView < -1) fail(p + "/bufferView", "expected a non-negative index");
+    // Check that the data exists before allocating for a count the file may invent.
+    if (a.bufferView >= 0)
+      read_view(a.bufferView, p + "/bufferView", a.byteOffset, a.count, comps, a.componentType,
+                a.normalized, nullptr);
     std::vector<double> out(a.count * static_cast<size_t>(comps), 0.0);
     if (a.bufferView >= 0)
       read_view(a.bufferView, p + "/bufferView", a.byteOffset, a.count, comps, a.componentType,
                 a.normalized, out.data());
-    else if (a.bufferView < -1)
-      fail(p + "/bufferView", "expected a non-negative index");
     if (a.sparse.isSparse) {
       const int n = a.sparse.count;
       if (n < 0 || static_cast<size_t>(n) > a.count)
         fail(p + "/sparse/count", "expected at most the accessor's count");
-      std::vector<double> idx(static_cast<size_t>(n));
       const int itype = a.sparse.indices.componentType;
       if (itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
           itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
           itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
         fail(p + "/sparse/indices/componentType", "expected an unsigned integer type");
+      read_view(a.sparse.indices.bufferView, p + "/sparse/indices/bufferView",
+                static_cast<size_t>(std::max(0, a.sparse.indices.byteOffset)),
+                static_cast<size_t>(n), 1, itype, false, nullptr);
+      read_view(a.sparse.values.bufferView, p + "/sparse/values/bufferView",
+                static_cast<size_t>(std::max(0, a.sparse.values.byteOffset)),
+                static_cast<size_t>(n), comps, a.componentType, a.normalized, nullptr);
+      std::vector<double> idx(static_cast<size_t>(n));
       read_view(a.sparse.indices.bufferView, p + "/sparse/indices/bufferView",
                 static_cast<size_t>(std::max(0, a.sparse.indices.byteOffset)),
                 static_cast<size_t>(n), 1, itype, false, idx.data());
@@ -276,6 +286,8 @@ class GltfLoader {
     return out;
   }
 
+  /// Checks that `count` elements lie inside the view and its buffer; reads them
+  /// into `out` unless it is null.
   void read_view(int view_index, const Ptr& ref, size_t offset, size_t count, int comps,
                  int component_type, bool normalized, double* out) const {
     const tinygltf::BufferView& v = at(model_.bufferViews, view_index, "bufferView", ref);
@@ -292,6 +304,7 @@ class GltfLoader {
     if (count > 0 && (offset > v.byteLength || (count - 1) > (v.byteLength - offset) / stride ||
                       (count - 1) * stride + elem > v.byteLength - offset))
       fail(ref, "elements run past the end of bufferView " + std::to_string(view_index));
+    if (!out) return;  // only checking
     const unsigned char* base = buf.data.data() + v.byteOffset + offset;
     for (size_t i = 0; i < count; ++i) {
       const unsigned char* e = base + i * stride;
