@@ -4,6 +4,7 @@
 #include <OpenImageIO/imagecache.h>
 #include <OpenImageIO/texture.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace whitted {
@@ -65,6 +66,11 @@ struct TextureSampler::Impl {
 TextureSampler::TextureSampler(const Scene& scene)
     : impl_(std::make_unique<Impl>()), scene_(scene) {
   Impl& im = *impl_;
+  // Checkers need no image machinery (and OIIO's cache is not free to create).
+  const bool any_image =
+      std::any_of(scene.textures.begin(), scene.textures.end(),
+                  [](const Texture& t) { return t.kind == TextureKind::kImage; });
+  if (!any_image) return;
   im.system = OIIO::TextureSystem::create(/*shared=*/false);
   // Untiled PNG/JPEG get their MIP levels built in the cache; the cache bounds memory.
   im.system->attribute("automip", 1);
