@@ -28,20 +28,25 @@ void set_denormal_modes() {
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 }
 
+/// One sample's share of a pixel, the ray cone that picks texture MIP levels:
+/// an angle for perspective cameras, a width for orthographic ones.
+float sample_spread(const Scene& scene, int samples_per_pixel) {
+  const float per_sample = 1.f / std::sqrt(static_cast<float>(samples_per_pixel));
+  const float rows = static_cast<float>(scene.image.height);
+  if (scene.camera.type == CameraType::kPerspective)
+    return 2.f * std::tan(static_cast<float>(scene.camera.fov_y_deg * kPi / 360.0)) / rows *
+           per_sample;
+  return scene.camera.ortho_height / rows * per_sample;
+}
+
 template <bool kCount>
 void render_tiles(const Scene& scene, const RenderOptions& options,
                   const SceneIntersector& intersector, const TextureSampler* textures,
                   RenderResult& result) {
   const int w = scene.image.width, h = scene.image.height;
   const PixelSampler sampler(scene.settings.spp, options.seed);
-  // One sample's share of the pixel: the ray cone that picks texture MIP levels.
-  const float per_sample = 1.f / std::sqrt(static_cast<float>(sampler.spp()));
-  const float spread =
-      scene.camera.type == CameraType::kPerspective
-          ? 2.f * std::tan(static_cast<float>(scene.camera.fov_y_deg * kPi / 360.0)) / h *
-                per_sample
-          : scene.camera.ortho_height / h * per_sample;
-  const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan, textures, spread);
+  const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan, textures,
+                                             sample_spread(scene, sampler.spp()));
   const int ts = options.tile_size;
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
   const int tiles = tiles_x * tiles_y;
@@ -87,11 +92,8 @@ void render_corners(const Scene& scene, const RenderOptions& options,
                     RenderResult& result) {
   const int w = scene.image.width, h = scene.image.height;
   const float aspect = static_cast<float>(w) / static_cast<float>(h);
-  const float spread =
-      scene.camera.type == CameraType::kPerspective
-          ? 2.f * std::tan(static_cast<float>(scene.camera.fov_y_deg * kPi / 360.0)) / h
-          : scene.camera.ortho_height / h;
-  const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan, textures, spread);
+  const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan, textures,
+                                             sample_spread(scene, 1));
   const size_t cw = static_cast<size_t>(w) + 1;
   std::vector<Color> corners(cw * (static_cast<size_t>(h) + 1));
   std::vector<float> corner_cost(kCount ? corners.size() : 0);

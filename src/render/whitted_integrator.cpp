@@ -125,8 +125,7 @@ template <bool kCount>
 void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k,
                                       Color weight, float travelled, const MediumStack& media,
                                       TraceContext& ctx, Color& out) const {
-  if (!(max_component(k) > 0.f) && !(scene_.settings.spd_ray_tree && kind == RayKind::kReflection))
-    return;
+  // Callers decide whether a ray is spawned at all (k > 0, or the SPD ray tree).
   const Color w = weight * k;
   if (max_component(w) < scene_.settings.min_contribution) return;
   ctx.counters.count(kind);

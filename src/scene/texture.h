@@ -5,6 +5,7 @@
 
 #include "core/math.h"
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +17,16 @@ enum class TextureWrap : uint8_t { kRepeat, kClamp, kMirror };
 enum class TextureFilter : uint8_t { kNearest, kLinear, kCubic };
 /// Where a checker's cells are laid out: texture coordinates or world space.
 enum class CheckerSpace : uint8_t { kUv, kWorld };
+
+/// uv' = translate(offset) * rotate(radians, counter-clockwise) * scale * uv: the
+/// matrix of glTF's KHR_texture_transform, also used by our JSON and MTL options.
+inline glm::mat3 uv_transform_matrix(Vec2 offset, float radians, Vec2 scale) {
+  const float c = std::cos(radians), s = std::sin(radians);
+  const glm::mat3 translate(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+  const glm::mat3 rotate(c, s, 0, -s, c, 0, 0, 0, 1);  // column-major
+  const glm::mat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+  return translate * rotate * scaling;
+}
 
 struct Texture {
   TextureKind kind = TextureKind::kImage;

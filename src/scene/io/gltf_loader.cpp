@@ -556,12 +556,7 @@ class GltfLoader {
       const float rot = static_cast<float>(number_or(v, "rotation", 0.0));
       if (!std::isfinite(offset.x + offset.y + scale.x + scale.y + rot))
         fail(p + "/extensions/KHR_texture_transform", "expected finite numbers");
-      // The extension's matrix T * R * S, column-major.
-      const float c = std::cos(rot), s = std::sin(rot);
-      const glm::mat3 T(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
-      const glm::mat3 R(c, s, 0, -s, c, 0, 0, 0, 1);
-      const glm::mat3 S(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
-      tex.uv_matrix = T * R * S;
+      tex.uv_matrix = uv_transform_matrix(offset, rot, scale);
     }
     return b_.add_texture(std::move(tex));
   }

@@ -264,11 +264,7 @@ class JsonSceneLoader {
     pair("uv_offset", offset);
     if (const Json* v = JsonReader::find(j, "uv_rotate_deg"))
       deg = static_cast<float>(r_.number(*v, p + "/uv_rotate_deg"));
-    const float a = static_cast<float>(deg * kPi / 180.0), c = std::cos(a), s = std::sin(a);
-    const glm::mat3 T(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
-    const glm::mat3 R(c, s, 0, -s, c, 0, 0, 0, 1);
-    const glm::mat3 S(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
-    return T * R * S;
+    return uv_transform_matrix(offset, static_cast<float>(deg * kPi / 180.0), scale);
   }
 
   void lights(const Json& j, const Ptr& p, const DMat4& xf) {

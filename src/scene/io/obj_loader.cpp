@@ -76,7 +76,7 @@ Texture map_kd(const tinyobj::material_t& m, const std::string& dir, const std::
   const float su = static_cast<float>(o.scale[0]), sv = static_cast<float>(o.scale[1]);
   const float ou = static_cast<float>(o.origin_offset[0]),
               ov = static_cast<float>(o.origin_offset[1]);
-  if (std::isfinite(su + sv + ou + ov)) t.uv_matrix = glm::mat3(su, 0, 0, 0, sv, 0, ou, ov, 1);
+  if (std::isfinite(su + sv + ou + ov)) t.uv_matrix = uv_transform_matrix({ou, ov}, 0.f, {su, sv});
   return t;
 }
 
