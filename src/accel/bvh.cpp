@@ -34,9 +34,14 @@ bool Bvh::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   for (;;) {
     const BvhNode& n = nodes_[node];
     if (n.is_leaf()) {
+      const uint32_t triangles = geometry_->triangle_count();
       for (uint32_t i = n.index; i < n.index + n.count; ++i) {
         if (kCount) ++stats->tests;
-        if (geometry_->intersect(prim_ids_[i], rb, hit)) {
+        const BvhLeafPrim& lp = leaf_prims_[i];
+        const bool hit_it = lp.prim < triangles ? geometry_->intersect_triangle_at(
+                                                      lp.prim, lp.v0, lp.v1, lp.v2, rb, hit)
+                                                : geometry_->intersect(lp.prim, rb, hit);
+        if (hit_it) {
           found = true;
           if (kAnyHit) return true;
         }

@@ -29,6 +29,15 @@ struct BvhNode {
 };
 static_assert(sizeof(BvhNode) == 32);
 
+/// A leaf entry: the primitive and, for a triangle, a copy of its vertices, so
+/// a leaf's tests read one contiguous run instead of an id, an index triple and
+/// three scattered vertices each.
+struct BvhLeafPrim {
+  Vec3 v0, v1, v2;  ///< unused (zero) for spheres and quadrics
+  uint32_t prim;
+};
+static_assert(sizeof(BvhLeafPrim) == 40);
+
 class Bvh : public TraversalVerbs<Bvh> {
  public:
   struct Config {
@@ -58,7 +67,7 @@ class Bvh : public TraversalVerbs<Bvh> {
   Config config_;
   const Geometry* geometry_ = nullptr;
   std::vector<BvhNode> nodes_;
-  std::vector<uint32_t> prim_ids_;
+  std::vector<BvhLeafPrim> leaf_prims_;  ///< in leaf order: node.index is the first
   AccelStats stats_;
 };
 

@@ -270,26 +270,39 @@ void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes,
   const auto t0 = std::chrono::steady_clock::now();
   geometry_ = &geometry;
   nodes_.clear();
-  prim_ids_.clear();
+  leaf_prims_.clear();
+  std::vector<uint32_t> prim_ids;
   stats_ = {};
   stats_.name = kName;
   for (uint32_t i = 0; i < boxes.size(); ++i)
-    if (boxes[i].finite() && !boxes[i].empty()) prim_ids_.push_back(i);
+    if (boxes[i].finite() && !boxes[i].empty()) prim_ids.push_back(i);
   stats_.primitives = boxes.size();
-  if (!prim_ids_.empty()) {
-    Builder builder(config_, boxes, centres, prim_ids_);
-    const uint32_t n = static_cast<uint32_t>(prim_ids_.size());
+  if (!prim_ids.empty()) {
+    Builder builder(config_, boxes, centres, prim_ids);
+    const uint32_t n = static_cast<uint32_t>(prim_ids.size());
     std::unique_ptr<BuildNode> root = builder.build(0, n, 0, builder.bounds_of(0, n));
-    nodes_.reserve(2 * prim_ids_.size());
+    nodes_.reserve(2 * prim_ids.size());
     Flattener f{nodes_, stats_, config_, root->box.half_area()};
     f.flatten(*root, 1);
     stats_.sah_cost = f.sah;
-    stats_.references = prim_ids_.size();
+    stats_.references = prim_ids.size();
     nodes_.shrink_to_fit();
+    leaf_prims_.resize(prim_ids.size());
+    for (size_t i = 0; i < prim_ids.size(); ++i) {
+      BvhLeafPrim& lp = leaf_prims_[i];
+      lp.prim = prim_ids[i];
+      lp.v0 = lp.v1 = lp.v2 = Vec3(0.f);
+      if (lp.prim < geometry.triangle_count()) {
+        const glm::uvec3 v = geometry.tri_indices[lp.prim];
+        lp.v0 = geometry.positions[v.x];
+        lp.v1 = geometry.positions[v.y];
+        lp.v2 = geometry.positions[v.z];
+      }
+    }
   }
   stats_.nodes = nodes_.size();
-  stats_.avg_leaf_size = stats_.leaves ? double(prim_ids_.size()) / double(stats_.leaves) : 0.0;
-  stats_.bytes = nodes_.size() * sizeof(BvhNode) + prim_ids_.size() * sizeof(uint32_t);
+  stats_.avg_leaf_size = stats_.leaves ? double(prim_ids.size()) / double(stats_.leaves) : 0.0;
+  stats_.bytes = nodes_.size() * sizeof(BvhNode) + leaf_prims_.size() * sizeof(BvhLeafPrim);
   stats_.build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }

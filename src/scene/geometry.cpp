@@ -38,14 +38,7 @@ bool Geometry::intersect(uint32_t prim, const PreparedRay& pr, Hit& hit) const {
   const Ray& ray = pr.ray;
   if (prim < sphere_begin()) {
     const glm::uvec3 v = tri_indices[prim];
-    TriangleHit th;
-    // The tie rule needs hits at t == hit.t too, so test against the next float up.
-    if (!intersect_triangle(pr, positions[v.x], positions[v.y], positions[v.z],
-                            next_float_up(hit.t), th))
-      return false;
-    if (!(th.t > ray.tmin) || !hit.is_closer(th.t, prim)) return false;
-    hit = {th.t, prim, th.b1, th.b2};
-    return true;
+    return intersect_triangle_at(prim, positions[v.x], positions[v.y], positions[v.z], pr, hit);
   }
   float t;
   if (prim < quadric_begin()) {

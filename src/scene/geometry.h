@@ -8,6 +8,7 @@
 #include "core/prepared_ray.h"
 #include "geometry/hit.h"
 #include "geometry/quadric.h"
+#include "geometry/triangle.h"
 
 #include <cstdint>
 #include <span>
@@ -81,6 +82,17 @@ class Geometry {
   bool intersect(uint32_t prim, const PreparedRay& ray, Hit& hit) const;
   bool intersect(uint32_t prim, const Ray& ray, Hit& hit) const {
     return intersect(prim, PreparedRay(ray), hit);
+  }
+  /// The triangle case of intersect() on vertices the caller already holds (a
+  /// structure's leaf-order copy): the same arithmetic, so the same answer.
+  bool intersect_triangle_at(uint32_t prim, Vec3 p0, Vec3 p1, Vec3 p2, const PreparedRay& ray,
+                             Hit& hit) const {
+    TriangleHit th;
+    // The tie rule needs hits at t == hit.t too, so test against the next float up.
+    if (!intersect_triangle(ray, p0, p1, p2, next_float_up(hit.t), th)) return false;
+    if (!(th.t > ray.ray.tmin) || !hit.is_closer(th.t, prim)) return false;
+    hit = {th.t, prim, th.b1, th.b2};
+    return true;
   }
 
   /// Closest hit among the unbounded primitives (tested beside the structure).
