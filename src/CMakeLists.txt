@@ -5,6 +5,7 @@ add_library(whitted_core STATIC
   accel/accelerator.cpp
   accel/bvh.cpp
   accel/bvh_build.cpp
+  accel/bvh4.cpp
   accel/embree_accel.cpp
   accel/grid.cpp
   accel/kdtree.cpp

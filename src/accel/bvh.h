@@ -45,7 +45,8 @@ class Bvh : public TraversalVerbs<Bvh> {
     int max_leaf_size = 8;          ///< a node with more primitives is always split
     float traversal_cost = 1.f;     ///< SAH cost of visiting a node
     float intersection_cost = 1.f;  ///< SAH cost of one primitive test
-    static Config from(const AccelOptions& options);
+    /// Reads `name.KEY` options (bvh4 collapses a tree built with the same knobs).
+    static Config from(const AccelOptions& options, const char* name = kName);
   };
   static constexpr const char* kName = "bvh";
 
@@ -58,6 +59,7 @@ class Bvh : public TraversalVerbs<Bvh> {
 
   AccelStats stats() const { return stats_; }
   std::span<const BvhNode> nodes() const { return nodes_; }
+  std::span<const BvhLeafPrim> leaf_prims() const { return leaf_prims_; }
 
  private:
   friend class TraversalVerbs<Bvh>;
