@@ -8,6 +8,7 @@ add_library(whitted_core STATIC
   accel/bvh4.cpp
   accel/embree_accel.cpp
   accel/grid.cpp
+  accel/clip.cpp
   accel/kdtree.cpp
   accel/octree.cpp
   accel/list.cpp

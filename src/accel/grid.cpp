@@ -1,5 +1,7 @@
 #include "accel/grid.h"
 
+#include "accel/clip.h"
+
 #include "core/prepared_ray.h"
 
 #include <algorithm>
@@ -66,25 +68,28 @@ void Grid::build(const Geometry& geometry, std::span<const Aabb> boxes,
             res_[a] - 1);
       }
     };
-    std::vector<uint32_t> count(cells + 1, 0);
-    for (uint32_t id : ids) {
+    // A primitive is listed in the cells of its box range that it touches
+    // (triangles clipped exactly), each visited once per pass.
+    auto for_each_cell = [&](uint32_t id, auto&& visit) {
       glm::ivec3 lo, hi;
       range(boxes[id], lo, hi);
+      const bool single = lo == hi;
       for (int z = lo.z; z <= hi.z; ++z)
         for (int y = lo.y; y <= hi.y; ++y)
-          for (int x = lo.x; x <= hi.x; ++x) ++count[cell_index(x, y, z)];
-    }
+          for (int x = lo.x; x <= hi.x; ++x) {
+            const Vec3 cell_lo = box_.lo + Vec3(float(x), float(y), float(z)) * cell_size_;
+            const Aabb cell{cell_lo, cell_lo + cell_size_};
+            if (single || touches_cell(geometry, id, boxes[id], cell)) visit(cell_index(x, y, z));
+          }
+    };
+    std::vector<uint32_t> count(cells + 1, 0);
+    for (uint32_t id : ids) for_each_cell(id, [&](size_t c) { ++count[c]; });
     cell_start_.assign(cells + 1, 0);
     for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] = cell_start_[c] + count[c];
     refs_.resize(cell_start_[cells]);
     std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (uint32_t id : ids) {  // ascending ids: each cell's list is sorted
-      glm::ivec3 lo, hi;
-      range(boxes[id], lo, hi);
-      for (int z = lo.z; z <= hi.z; ++z)
-        for (int y = lo.y; y <= hi.y; ++y)
-          for (int x = lo.x; x <= hi.x; ++x) refs_[fill[cell_index(x, y, z)]++] = id;
-    }
+    for (uint32_t id : ids)  // ascending ids: each cell's list is sorted
+      for_each_cell(id, [&](size_t c) { refs_[fill[c]++] = id; });
     size_t empty = 0;
     for (size_t c = 0; c < cells; ++c) empty += count[c] == 0;
     stats_.nodes = cells;

@@ -1,11 +1,15 @@
 #include "accel/kdtree.h"
 
+#include "accel/clip.h"
+
 #include "core/prepared_ray.h"
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+
+#include <tbb/parallel_invoke.h>
 
 namespace whitted {
 
@@ -42,56 +46,53 @@ enum Side : uint8_t { kBoth = 0, kLeftOnly = 1, kRightOnly = 2 };
 
 }  // namespace
 
-/// The recursive builder; a friend so it fills the tree directly.
+/// Nodes and references of one subtree with subtree-local indices, so that
+/// subtrees can be built in parallel and spliced in a fixed order (the tree and
+/// its statistics do not depend on the thread count).
+struct KdSubtree {
+  std::vector<KdTree::Node> nodes;
+  std::vector<uint32_t> refs;
+  size_t leaves = 0, empty_leaves = 0, max_depth = 0;
+  double sah = 0.0;
+
+  void splice(KdSubtree&& o) {
+    const auto node_base = static_cast<uint32_t>(nodes.size());
+    const auto ref_base = static_cast<uint32_t>(refs.size());
+    for (KdTree::Node n : o.nodes) {
+      n.index += n.axis == 3 ? ref_base : node_base;
+      nodes.push_back(n);
+    }
+    refs.insert(refs.end(), o.refs.begin(), o.refs.end());
+    leaves += o.leaves;
+    empty_leaves += o.empty_leaves;
+    max_depth = std::max(max_depth, o.max_depth);
+    sah += o.sah;
+  }
+};
+
+/// Per-task buffers a node needs only until it recurses, reused down the
+/// tree so that a node costs one allocation (its children's event lists).
+struct KdScratch {
+  explicit KdScratch(size_t primitives) : side(primitives, kBoth) {}
+  std::vector<Side> side;
+  std::vector<uint32_t> prims;
+  std::vector<Event> el, er, bl, br;
+};
+
+/// The recursive builder: the event lists of a node are split into its
+/// children's; the top levels' right children are built by parallel tasks.
 class KdBuilder {
  public:
-  KdBuilder(KdTree& tree, const Geometry& g, std::span<const Aabb> boxes)
-      : tree_(tree), g_(g), boxes_(boxes), side_(boxes.size(), kBoth) {}
+  KdBuilder(const KdTree::Config& config, const Geometry& g, std::span<const Aabb> boxes,
+            const Aabb& scene_box, int max_depth)
+      : c_(config),
+        g_(g),
+        boxes_(boxes),
+        scene_area_(scene_box.half_area()),
+        max_depth_(max_depth) {}
 
-  /// The part of primitive `prim` inside `cell`: a triangle is clipped exactly
-  /// (Sutherland-Hodgman against the six planes), other kinds use their box.
-  /// Widened by a hair and clamped to the cell, so rounding never drops a
-  /// primitive from a cell it touches; empty when it misses the cell.
   Aabb clip(uint32_t prim, const Aabb& cell) const {
-    Aabb out;
-    const Aabb& b = boxes_[prim];
-    for (int a = 0; a < 3; ++a)
-      if (b.lo[a] > cell.hi[a] || b.hi[a] < cell.lo[a]) return Aabb{};
-    if (g_.kind(prim) == PrimKind::kTriangle) {
-      // A triangle clipped by six planes has at most 9 vertices: no allocation.
-      const glm::uvec3 t = g_.tri_indices[prim];
-      std::array<DVec3, 12> poly{DVec3(g_.positions[t.x]), DVec3(g_.positions[t.y]),
-                                 DVec3(g_.positions[t.z])},
-          next;
-      size_t count = 3;
-      for (int a = 0; a < 3 && count > 0; ++a)
-        for (int side = 0; side < 2 && count > 0; ++side) {
-          const double plane = side ? cell.hi[a] : cell.lo[a];
-          auto inside = [&](const DVec3& p) { return side ? p[a] <= plane : p[a] >= plane; };
-          size_t m = 0;
-          for (size_t i = 0; i < count; ++i) {
-            const DVec3& p = poly[i];
-            const DVec3& q = poly[(i + 1) % count];
-            if (inside(p)) next[m++] = p;
-            if (inside(p) != inside(q)) {
-              const double s = (plane - p[a]) / (q[a] - p[a]);
-              DVec3 x = p + s * (q - p);
-              x[a] = plane;
-              next[m++] = x;
-            }
-          }
-          poly = next;
-          count = m;
-        }
-      for (size_t i = 0; i < count; ++i) out.extend(Vec3(poly[i]));
-      if (out.empty()) return Aabb{};
-    } else {
-      out = b;
-    }
-    const Vec3 eps = 1e-6f * (out.extent() + abs(out.lo) + abs(out.hi));
-    out.lo = glm::max(out.lo - eps, cell.lo);
-    out.hi = glm::min(out.hi + eps, cell.hi);
-    return out.empty() ? Aabb{} : out;
+    return clip_to_cell(g_, prim, boxes_[prim], cell);
   }
 
   static void add_events(uint32_t prim, const Aabb& b, std::vector<Event>& out) {
@@ -105,50 +106,53 @@ class KdBuilder {
     }
   }
 
-  void build(std::vector<Event> events, size_t n, const Aabb& box, int depth) {
-    const uint32_t me = static_cast<uint32_t>(tree_.nodes_.size());
-    tree_.nodes_.push_back({0.f, 3, 0, 0});
-    tree_.stats_.max_depth = std::max(tree_.stats_.max_depth, static_cast<size_t>(depth) + 1);
-    ++tree_.stats_.nodes;
-    const KdTree::Config& c = tree_.config_;
+  /// Appends the subtree of a node to `out`; `scratch` belongs to the calling task.
+  void build(std::vector<Event> events, size_t n, const Aabb& box, int depth, KdSubtree& out,
+             KdScratch& scratch) const {
+    const uint32_t me = static_cast<uint32_t>(out.nodes.size());
+    out.nodes.push_back({0.f, 3, 0, 0});
+    out.max_depth = std::max(out.max_depth, static_cast<size_t>(depth) + 1);
+    const KdTree::Config& c = c_;
+    const float area_share = scene_area_ > 0.f ? box.half_area() / scene_area_ : 1.f;
 
     // SAH sweep over every candidate plane (Wald & Havran, algorithm 2).
     const float area = box.half_area();
     float best_cost = kInfinity, best_pos = 0.f;
     int best_axis = -1;
     bool best_planar_left = true;
+    const Vec3 ext = box.extent();
     size_t i = 0;
     while (i < events.size()) {
       const uint8_t axis = events[i].axis;
+      // A child's half area is cap + length * perimeter along the split axis.
+      const int b1 = (axis + 1) % 3, b2 = (axis + 2) % 3;
+      const float cap = ext[b1] * ext[b2], perimeter = ext[b1] + ext[b2];
+      const float lo = box.lo[axis], hi = box.hi[axis];
       size_t nl = 0, nr = n;
       while (i < events.size() && events[i].axis == axis) {
         const float pos = events[i].pos;
         size_t p_end = 0, p_planar = 0, p_start = 0;
-        while (i < events.size() && events[i].axis == axis && events[i].pos == pos &&
-               events[i].type == kEnd)
-          ++p_end, ++i;
-        while (i < events.size() && events[i].axis == axis && events[i].pos == pos &&
-               events[i].type == kPlanar)
-          ++p_planar, ++i;
-        while (i < events.size() && events[i].axis == axis && events[i].pos == pos &&
-               events[i].type == kStart)
-          ++p_start, ++i;
+        for (; i < events.size() && events[i].axis == axis && events[i].pos == pos; ++i) {
+          const uint8_t type = events[i].type;  // sorted: ends, then planars, then starts
+          p_end += type == kEnd;
+          p_planar += type == kPlanar;
+          p_start += type == kStart;
+        }
         nr -= p_planar + p_end;
-        if (pos > box.lo[axis] && pos < box.hi[axis] && area > 0.f) {
-          Aabb l = box, r = box;
-          l.hi[axis] = pos;
-          r.lo[axis] = pos;
-          const float pl = l.half_area() / area, pr = r.half_area() / area;
-          for (bool planar_left : {true, false}) {
+        if (pos > lo && pos < hi && area > 0.f) {
+          const float pl = (cap + (pos - lo) * perimeter) / area,
+                      pr = (cap + (hi - pos) * perimeter) / area;
+          // Planar primitives go to the cheaper side; without any, one candidate.
+          for (int planar_left = 1; planar_left >= (p_planar ? 0 : 1); --planar_left) {
             const size_t cl = nl + (planar_left ? p_planar : 0),
                          cr = nr + (planar_left ? 0 : p_planar);
-            float cost = c.traversal_cost + c.intersection_cost * (pl * cl + pr * cr);
+            float cost = c.traversal_cost + c.intersection_cost * (pl * float(cl) + pr * float(cr));
             if (cl == 0 || cr == 0) cost *= c.empty_bonus;
             if (cost < best_cost) {
               best_cost = cost;
               best_pos = pos;
               best_axis = axis;
-              best_planar_left = planar_left;
+              best_planar_left = planar_left != 0;
             }
           }
         }
@@ -156,34 +160,34 @@ class KdBuilder {
       }
     }
 
-    std::vector<uint32_t> prims;
+    std::vector<Side>& side = scratch.side;
+    std::vector<uint32_t>& prims = scratch.prims;
+    prims.clear();
     for (const Event& e : events)
       if (e.axis == 0 && e.type != kEnd) prims.push_back(e.prim);
     if (best_axis < 0 || depth >= max_depth_ || best_cost >= c.intersection_cost * float(n)) {
       std::sort(prims.begin(), prims.end());
-      tree_.nodes_[me] = {0.f, 3, static_cast<uint32_t>(tree_.refs_.size()),
-                          static_cast<uint32_t>(prims.size())};
-      tree_.refs_.insert(tree_.refs_.end(), prims.begin(), prims.end());
-      ++tree_.stats_.leaves;
-      tree_.stats_.empty_share += prims.empty();
-      sah_ += (tree_.box_.half_area() > 0 ? area / tree_.box_.half_area() : 1.f) *
-              c.intersection_cost * prims.size();
+      out.nodes[me] = {0.f, 3, static_cast<uint32_t>(out.refs.size()),
+                       static_cast<uint32_t>(prims.size())};
+      out.refs.insert(out.refs.end(), prims.begin(), prims.end());
+      ++out.leaves;
+      out.empty_leaves += prims.empty();
+      out.sah += double(area_share) * c.intersection_cost * double(prims.size());
       return;
     }
-    sah_ += (tree_.box_.half_area() > 0 ? area / tree_.box_.half_area() : 1.f) * c.traversal_cost;
+    out.sah += double(area_share) * c.traversal_cost;
 
     // Classify (algorithm 3): left only, right only, or both (to be clipped).
-    for (uint32_t p : prims) side_[p] = kBoth;
+    for (uint32_t p : prims) side[p] = kBoth;
     for (const Event& e : events) {
       if (e.axis != best_axis) continue;
       if (e.type == kEnd && e.pos <= best_pos)
-        side_[e.prim] = kLeftOnly;
+        side[e.prim] = kLeftOnly;
       else if (e.type == kStart && e.pos >= best_pos)
-        side_[e.prim] = kRightOnly;
+        side[e.prim] = kRightOnly;
       else if (e.type == kPlanar) {
-        if (e.pos < best_pos || (e.pos == best_pos && best_planar_left)) side_[e.prim] = kLeftOnly;
-        if (e.pos > best_pos || (e.pos == best_pos && !best_planar_left))
-          side_[e.prim] = kRightOnly;
+        if (e.pos < best_pos || (e.pos == best_pos && best_planar_left)) side[e.prim] = kLeftOnly;
+        if (e.pos > best_pos || (e.pos == best_pos && !best_planar_left)) side[e.prim] = kRightOnly;
       }
     }
     Aabb lbox = box, rbox = box;
@@ -191,18 +195,22 @@ class KdBuilder {
     rbox.lo[best_axis] = best_pos;
     // Events of one-sided primitives keep their order; straddlers get new,
     // clipped events, sorted (few) and merged: O(N log N) overall.
-    std::vector<Event> el, er, bl, br;
+    std::vector<Event>&el = scratch.el, &er = scratch.er, &bl = scratch.bl, &br = scratch.br;
+    el.clear();
+    er.clear();
+    bl.clear();
+    br.clear();
     for (const Event& e : events) {
-      if (side_[e.prim] == kLeftOnly)
+      if (side[e.prim] == kLeftOnly)
         el.push_back(e);
-      else if (side_[e.prim] == kRightOnly)
+      else if (side[e.prim] == kRightOnly)
         er.push_back(e);
     }
     size_t nl = 0, nr = 0;
     for (uint32_t p : prims) {
-      if (side_[p] == kLeftOnly)
+      if (side[p] == kLeftOnly)
         ++nl;
-      else if (side_[p] == kRightOnly)
+      else if (side[p] == kRightOnly)
         ++nr;
       else {
         const Aabb cl = clip(p, lbox), cr = clip(p, rbox);
@@ -220,33 +228,39 @@ class KdBuilder {
     events.shrink_to_fit();
     std::sort(bl.begin(), bl.end());
     std::sort(br.begin(), br.end());
-    std::vector<Event> left, right;
-    left.reserve(el.size() + bl.size());
-    std::merge(el.begin(), el.end(), bl.begin(), bl.end(), std::back_inserter(left));
-    el.clear();
-    el.shrink_to_fit();
-    bl.clear();
-    right.reserve(er.size() + br.size());
-    std::merge(er.begin(), er.end(), br.begin(), br.end(), std::back_inserter(right));
-    er.clear();
-    er.shrink_to_fit();
-    br.clear();
+    std::vector<Event> left(el.size() + bl.size()), right(er.size() + br.size());
+    std::merge(el.begin(), el.end(), bl.begin(), bl.end(), left.begin());
+    std::merge(er.begin(), er.end(), br.begin(), br.end(), right.begin());
 
-    tree_.nodes_[me].split = best_pos;
-    tree_.nodes_[me].axis = static_cast<uint32_t>(best_axis);
-    build(std::move(left), nl, lbox, depth + 1);
-    tree_.nodes_[me].index = static_cast<uint32_t>(tree_.nodes_.size());
-    build(std::move(right), nr, rbox, depth + 1);
+    out.nodes[me].split = best_pos;
+    out.nodes[me].axis = static_cast<uint32_t>(best_axis);
+    // Near the root, where subtrees are big, the right one is a parallel task
+    // with its own node list and scratch.
+    constexpr int kParallelDepth = 4;
+    constexpr size_t kParallelPrims = 4096;
+    if (depth < kParallelDepth && nl + nr >= kParallelPrims) {
+      KdSubtree right_tree;
+      tbb::parallel_invoke([&] { build(std::move(left), nl, lbox, depth + 1, out, scratch); },
+                           [&] {
+                             KdScratch right_scratch(boxes_.size());
+                             build(std::move(right), nr, rbox, depth + 1, right_tree,
+                                   right_scratch);
+                           });
+      out.nodes[me].index = static_cast<uint32_t>(out.nodes.size());
+      out.splice(std::move(right_tree));
+      return;
+    }
+    build(std::move(left), nl, lbox, depth + 1, out, scratch);
+    out.nodes[me].index = static_cast<uint32_t>(out.nodes.size());
+    build(std::move(right), nr, rbox, depth + 1, out, scratch);
   }
 
-  int max_depth_ = 0;
-  double sah_ = 0.0;
-
  private:
-  KdTree& tree_;
+  const KdTree::Config& c_;
   const Geometry& g_;
   std::span<const Aabb> boxes_;
-  std::vector<Side> side_;
+  float scene_area_;
+  int max_depth_;
 };
 
 void KdTree::build(const Geometry& geometry, std::span<const Aabb> boxes,
@@ -265,18 +279,26 @@ void KdTree::build(const Geometry& geometry, std::span<const Aabb> boxes,
   for (uint32_t i = 0; i < boxes.size(); ++i)
     if (boxes[i].finite() && !boxes[i].empty()) box_.extend(boxes[i]);
   if (!box_.empty()) {
-    KdBuilder builder(*this, geometry, boxes);
     for (uint32_t i = 0; i < boxes.size(); ++i)
       if (boxes[i].finite() && !boxes[i].empty()) {
         KdBuilder::add_events(i, boxes[i], events);
         ++n;
       }
     std::sort(events.begin(), events.end());
-    builder.max_depth_ = config_.max_depth > 0
-                             ? config_.max_depth
-                             : static_cast<int>(std::lround(8 + 1.3 * std::log2(double(n))));
-    builder.build(std::move(events), n, box_, 0);
-    stats_.sah_cost = builder.sah_;
+    const int max_depth = config_.max_depth > 0
+                              ? config_.max_depth
+                              : static_cast<int>(std::lround(8 + 1.3 * std::log2(double(n))));
+    const KdBuilder builder(config_, geometry, boxes, box_, max_depth);
+    KdSubtree tree;
+    KdScratch scratch(boxes.size());
+    builder.build(std::move(events), n, box_, 0, tree, scratch);
+    nodes_ = std::move(tree.nodes);
+    refs_ = std::move(tree.refs);
+    stats_.nodes = nodes_.size();
+    stats_.leaves = tree.leaves;
+    stats_.empty_share = double(tree.empty_leaves);
+    stats_.max_depth = tree.max_depth;
+    stats_.sah_cost = tree.sah;
   }
   stats_.finish_leaves(refs_.size(), nodes_.size() * sizeof(Node));
   stats_.build_ms =

@@ -50,7 +50,6 @@ class KdTree : public TraversalVerbs<KdTree> {
   template <bool kAnyHit, bool kCount>
   bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
 
-  friend class KdBuilder;
   Config config_;
   const Geometry* geometry_ = nullptr;
   Aabb box_;

@@ -1,5 +1,7 @@
 #include "accel/octree.h"
 
+#include "accel/clip.h"
+
 #include "core/prepared_ray.h"
 
 #include <algorithm>
@@ -29,15 +31,6 @@ Aabb octant(const Aabb& b, int c) {
   return o;
 }
 
-/// Inclusive overlap, widened by a hair so rounding never drops a primitive
-/// from a cell it touches (it may add one to a neighbour: harmless).
-bool overlaps(const Aabb& cell, const Aabb& b) {
-  const Vec3 eps = 1e-6f * (cell.extent() + abs(cell.lo) + abs(cell.hi));
-  for (int a = 0; a < 3; ++a)
-    if (b.lo[a] > cell.hi[a] + eps[a] || b.hi[a] < cell.lo[a] - eps[a]) return false;
-  return true;
-}
-
 }  // namespace
 
 void Octree::split(uint32_t node, std::vector<uint32_t>& prims, std::span<const Aabb> boxes,
@@ -60,7 +53,7 @@ void Octree::split(uint32_t node, std::vector<uint32_t>& prims, std::span<const 
   for (int c = 0; c < 8; ++c) {
     const Aabb cell = octant(box, c);
     for (uint32_t p : prims)
-      if (overlaps(cell, boxes[p])) child_prims[c].push_back(p);
+      if (touches_cell(*geometry_, p, boxes[p], cell)) child_prims[c].push_back(p);
     all += child_prims[c].size() == prims.size();
     total += child_prims[c].size();
   }
@@ -107,24 +100,31 @@ void Octree::build(const Geometry& geometry, std::span<const Aabb> boxes,
 
 template <bool kAnyHit, bool kCount>
 bool Octree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
-  if (nodes_.empty()) return false;
+  if (nodes_.empty() || !is_finite(ray.dir) || !is_finite(ray.org)) return false;
+  if (ray.dir == Vec3(0.f)) return false;
   constexpr float kSlack = kConservativeSlack;
   const PreparedRay pr(ray);
   struct Entry {
     uint32_t node;
-    float t;
+    float t0, t1;  ///< the ray's interval inside the cell
   };
-  // Depth <= 20 and at most 7 siblings wait per level.
-  Entry stack[8 * 21 + 1];
+  // Depth <= 20 and at most 3 siblings wait per level.
+  Entry stack[4 * 21 + 1];
   int sp = 0;
   if (kCount) ++stats->nodes;
-  const float t_root = intersect_box(nodes_[0].box, pr, ray.tmin, hit.t * kSlack);
+  const Aabb& root = nodes_[0].box;
+  const float t_root = intersect_box(root, pr, ray.tmin, hit.t * kSlack);
   if (t_root == kInfinity) return false;
-  stack[sp++] = {0, t_root};
+  float t_root_exit = hit.t * kSlack;
+  for (int a = 0; a < 3; ++a)
+    if (ray.dir[a] != 0.f)
+      t_root_exit = std::min(t_root_exit, ((pr.neg[a] ? root.lo[a] : root.hi[a]) - ray.org[a]) *
+                                              pr.inv_dir[a] * kSlack);
+  stack[sp++] = {0, t_root, t_root_exit};
   bool found = false;
   while (sp > 0) {
     const Entry e = stack[--sp];
-    if (e.t > hit.t * kSlack) continue;  // starts beyond the current hit: nothing nearer inside
+    if (e.t0 > hit.t * kSlack) continue;  // starts beyond the current hit: nothing nearer inside
     const Node& n = nodes_[e.node];
     if (n.count != kInterior) {
       for (uint32_t i = n.first; i < n.first + n.count; ++i) {
@@ -136,20 +136,40 @@ bool Octree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
       }
       continue;
     }
-    // Children in ray order: sort the hit ones by entry, push the farthest first.
-    Entry kids[8];
-    int k = 0;
-    for (int c = 0; c < 8; ++c) {
-      const float t = intersect_box(nodes_[n.first + c].box, pr, ray.tmin, hit.t * kSlack);
-      if (t == kInfinity) continue;
-      int j = k++;
-      while (j > 0 && kids[j - 1].t > t) {
-        kids[j] = kids[j - 1];
-        --j;
+    // Parametric order (Revelles et al. 2000): the ray meets the children in
+    // the order it crosses the three mid planes inside [t0, t1]. A crossing
+    // within rounding of t0 counts as inside, so both cells around it are kept.
+    const Vec3 mid = n.box.centre();
+    float tm[3];
+    unsigned child = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (ray.dir[a] == 0.f) {
+        tm[a] = kInfinity;
+        child |= unsigned(ray.org[a] >= mid[a]) << a;
+        continue;
       }
-      kids[j] = {n.first + static_cast<uint32_t>(c), t};
+      tm[a] = (mid[a] - ray.org[a]) * pr.inv_dir[a];
+      if (tm[a] != tm[a]) tm[a] = e.t0;  // origin on the plane, direction denormal
+      const bool crossed_before = tm[a] < e.t0 / kSlack;
+      // Positive direction: low half until the crossing; negative: high half.
+      child |= unsigned(crossed_before != pr.neg[a]) << a;
     }
-    if (kCount) stats->nodes += 8;
+    int order[3] = {0, 1, 2};  // axes by crossing distance
+    if (tm[order[1]] < tm[order[0]]) std::swap(order[0], order[1]);
+    if (tm[order[2]] < tm[order[1]]) std::swap(order[1], order[2]);
+    if (tm[order[1]] < tm[order[0]]) std::swap(order[0], order[1]);
+    Entry kids[4];
+    int k = 0;
+    float t_start = e.t0;
+    for (int a : order) {
+      const float t = tm[a];
+      if (!(t >= e.t0 / kSlack) || !(t <= e.t1 * kSlack)) continue;
+      kids[k++] = {n.first + child, t_start, t};
+      t_start = std::max(t_start, t / kSlack);
+      child ^= 1u << a;
+    }
+    kids[k++] = {n.first + child, t_start, e.t1};
+    if (kCount) stats->nodes += static_cast<uint64_t>(k);
     for (int j = k - 1; j >= 0; --j) stack[sp++] = kids[j];
   }
   return found;
