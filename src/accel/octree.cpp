@@ -18,31 +18,13 @@ Octree::Config Octree::Config::from(const AccelOptions& o) {
   return c;
 }
 
-namespace {
-
-Aabb octant(const Aabb& b, int c) {
-  const Vec3 mid = b.centre();
-  Aabb o;
-  for (int a = 0; a < 3; ++a) {
-    const bool high = c & (1 << a);
-    o.lo[a] = high ? mid[a] : b.lo[a];
-    o.hi[a] = high ? b.hi[a] : mid[a];
-  }
-  return o;
-}
-
-}  // namespace
-
-void Octree::split(uint32_t node, std::vector<uint32_t>& prims, std::span<const Aabb> boxes,
-                   int depth) {
+void Octree::split(uint32_t node, const Vec3& lo, std::vector<uint32_t>& prims,
+                   std::span<const Aabb> boxes, int depth) {
   stats_.max_depth = std::max(stats_.max_depth, static_cast<size_t>(depth) + 1);
-  const Aabb box = nodes_[node].box;
   auto make_leaf = [&] {
-    nodes_[node].first = static_cast<uint32_t>(refs_.size());
-    nodes_[node].count = static_cast<uint32_t>(prims.size());
+    nodes_[node] = {static_cast<uint32_t>(refs_.size()), static_cast<uint32_t>(prims.size())};
     refs_.insert(refs_.end(), prims.begin(), prims.end());  // ascending ids
     ++stats_.leaves;
-    stats_.empty_share += prims.empty();
   };
   if (prims.size() <= static_cast<size_t>(config_.max_leaf_size) || depth >= config_.max_depth) {
     make_leaf();
@@ -50,8 +32,8 @@ void Octree::split(uint32_t node, std::vector<uint32_t>& prims, std::span<const 
   }
   std::vector<uint32_t> child_prims[8];
   size_t all = 0, total = 0;
-  for (int c = 0; c < 8; ++c) {
-    const Aabb cell = octant(box, c);
+  for (unsigned c = 0; c < 8; ++c) {
+    const Aabb cell = octant(lo, depth, c);
     for (uint32_t p : prims)
       if (touches_cell(*geometry_, p, boxes[p], cell)) child_prims[c].push_back(p);
     all += child_prims[c].size() == prims.size();
@@ -64,11 +46,18 @@ void Octree::split(uint32_t node, std::vector<uint32_t>& prims, std::span<const 
   }
   prims.clear();
   prims.shrink_to_fit();
-  const uint32_t first = static_cast<uint32_t>(nodes_.size());
-  nodes_[node].first = first;
-  nodes_[node].count = kInterior;
-  for (int c = 0; c < 8; ++c) nodes_.push_back({octant(box, c), 0, 0});
-  for (int c = 0; c < 8; ++c) split(first + c, child_prims[c], boxes, depth + 1);
+  uint32_t mask = 0;
+  for (unsigned c = 0; c < 8; ++c) mask |= uint32_t(!child_prims[c].empty()) << c;
+  const auto first = static_cast<uint32_t>(nodes_.size());
+  nodes_[node] = {first, kInterior | mask};
+  const int kids = std::popcount(mask);
+  // Empty octants get no node; they count as the empty cells of the statistics.
+  stats_.leaves += 8u - static_cast<unsigned>(kids);
+  stats_.empty_share += 8.0 - kids;
+  nodes_.resize(nodes_.size() + static_cast<size_t>(kids));
+  uint32_t k = first;
+  for (unsigned c = 0; c < 8; ++c)
+    if (mask & (1u << c)) split(k++, octant(lo, depth, c).lo, child_prims[c], boxes, depth + 1);
 }
 
 void Octree::build(const Geometry& geometry, std::span<const Aabb> boxes,
@@ -82,15 +71,17 @@ void Octree::build(const Geometry& geometry, std::span<const Aabb> boxes,
   stats_.name = kName;
   stats_.primitives = boxes.size();
   std::vector<uint32_t> prims;
-  Aabb root;
+  box_ = Aabb{};
   for (uint32_t i = 0; i < boxes.size(); ++i)
     if (boxes[i].finite() && !boxes[i].empty()) {
       prims.push_back(i);
-      root.extend(boxes[i]);
+      box_.extend(boxes[i]);
     }
   if (!prims.empty()) {
-    nodes_.push_back({root, 0, 0});
-    split(0, prims, boxes, 0);
+    level_size_.assign(static_cast<size_t>(config_.max_depth) + 2, box_.extent());
+    for (size_t d = 1; d < level_size_.size(); ++d) level_size_[d] = level_size_[d - 1] * 0.5f;
+    nodes_.push_back({0, 0});
+    split(0, box_.lo, prims, boxes, 0);
   }
   stats_.nodes = nodes_.size();
   stats_.finish_leaves(refs_.size(), nodes_.size() * sizeof(Node));
@@ -106,13 +97,15 @@ bool Octree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   const PreparedRay pr(ray);
   struct Entry {
     uint32_t node;
+    int depth;
     float t0, t1;  ///< the ray's interval inside the cell
+    Vec3 lo;       ///< the cell's low corner
   };
   // Depth <= 20 and at most 3 siblings wait per level.
   Entry stack[4 * 21 + 1];
   int sp = 0;
   if (kCount) ++stats->nodes;
-  const Aabb& root = nodes_[0].box;
+  const Aabb& root = box_;
   const float t_root = intersect_box(root, pr, ray.tmin, hit.t * kSlack);
   if (t_root == kInfinity) return false;
   float t_root_exit = hit.t * kSlack;
@@ -120,14 +113,14 @@ bool Octree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
     if (ray.dir[a] != 0.f)
       t_root_exit = std::min(t_root_exit, ((pr.neg[a] ? root.lo[a] : root.hi[a]) - ray.org[a]) *
                                               pr.inv_dir[a] * kSlack);
-  stack[sp++] = {0, t_root, t_root_exit};
+  stack[sp++] = {0, 0, t_root, t_root_exit, root.lo};
   bool found = false;
   while (sp > 0) {
     const Entry e = stack[--sp];
     if (e.t0 > hit.t * kSlack) continue;  // starts beyond the current hit: nothing nearer inside
     const Node& n = nodes_[e.node];
-    if (n.count != kInterior) {
-      for (uint32_t i = n.first; i < n.first + n.count; ++i) {
+    if (!n.interior()) {
+      for (uint32_t i = n.index; i < n.index + n.info; ++i) {
         if (kCount) ++stats->tests;
         if (geometry_->intersect(refs_[i], pr, hit)) {
           found = true;
@@ -139,7 +132,8 @@ bool Octree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
     // Parametric order (Revelles et al. 2000): the ray meets the children in
     // the order it crosses the three mid planes inside [t0, t1]. A crossing
     // within rounding of t0 counts as inside, so both cells around it are kept.
-    const Vec3 mid = n.box.centre();
+    const Vec3& half = level_size_[static_cast<size_t>(e.depth) + 1];
+    const Vec3 mid = e.lo + half;
     float tm[3];
     unsigned child = 0;
     for (int a = 0; a < 3; ++a) {
@@ -158,17 +152,25 @@ bool Octree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
     if (tm[order[1]] < tm[order[0]]) std::swap(order[0], order[1]);
     if (tm[order[2]] < tm[order[1]]) std::swap(order[1], order[2]);
     if (tm[order[1]] < tm[order[0]]) std::swap(order[0], order[1]);
+    // Octants with no primitive have no node and are passed over.
+    const uint32_t mask = n.child_mask();
     Entry kids[4];
     int k = 0;
     float t_start = e.t0;
+    auto visit = [&](float t_end) {
+      if (!(mask & (1u << child))) return;
+      const Vec3 clo =
+          e.lo + Vec3(float(child & 1u), float((child >> 1) & 1u), float((child >> 2) & 1u)) * half;
+      kids[k++] = {n.child(child), e.depth + 1, t_start, t_end, clo};
+    };
     for (int a : order) {
       const float t = tm[a];
       if (!(t >= e.t0 / kSlack) || !(t <= e.t1 * kSlack)) continue;
-      kids[k++] = {n.first + child, t_start, t};
+      visit(t);
       t_start = std::max(t_start, t / kSlack);
       child ^= 1u << a;
     }
-    kids[k++] = {n.first + child, t_start, e.t1};
+    visit(e.t1);
     if (kCount) stats->nodes += static_cast<uint64_t>(k);
     for (int j = k - 1; j >= 0; --j) stack[sp++] = kids[j];
   }

@@ -11,6 +11,7 @@
 #include "accel/traversal_verbs.h"
 #include "scene/geometry.h"
 
+#include <bit>
 #include <span>
 #include <vector>
 
@@ -28,14 +29,22 @@ class Octree : public TraversalVerbs<Octree> {
     static Config from(const AccelOptions& options);
   };
   static constexpr const char* kName = "octree";
-  static constexpr uint32_t kInterior = 0xFFFFFFFFu;
+  static constexpr uint32_t kInterior = 0x80000000u;
 
-  /// 32 bytes. An interior node's 8 children are contiguous from `first`
-  /// (child c covers the octant with x high if c & 1, y high if c & 2, z high if c & 4).
+  /// 8 bytes; boxes are implicit (halved from the root box on the way down).
+  /// An interior node stores only its non-empty children, contiguous from
+  /// `index` in octant order (octant c has x high if c & 1, y high if c & 2,
+  /// z high if c & 4), and `info` = kInterior | the 8-bit mask of which exist.
+  /// A leaf holds `info` references from `index`.
   struct Node {
-    Aabb box;
-    uint32_t first;  ///< first child (interior) or first reference (leaf)
-    uint32_t count;  ///< references in a leaf, kInterior otherwise
+    uint32_t index;
+    uint32_t info;
+    bool interior() const { return info & kInterior; }
+    uint32_t child_mask() const { return info & 0xFFu; }
+    /// The node of octant c (whose mask bit is set).
+    uint32_t child(unsigned c) const {
+      return index + static_cast<uint32_t>(std::popcount(child_mask() & ((1u << c) - 1u)));
+    }
   };
 
   Octree() = default;
@@ -49,10 +58,19 @@ class Octree : public TraversalVerbs<Octree> {
   friend class TraversalVerbs<Octree>;
   template <bool kAnyHit, bool kCount>
   bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
-  void split(uint32_t node, std::vector<uint32_t>& prims, std::span<const Aabb> boxes, int depth);
+  void split(uint32_t node, const Vec3& lo, std::vector<uint32_t>& prims,
+             std::span<const Aabb> boxes, int depth);
+  /// The box of octant c of a cell at `depth` whose low corner is `lo`.
+  Aabb octant(const Vec3& lo, int depth, unsigned c) const {
+    const Vec3& half = level_size_[static_cast<size_t>(depth) + 1];
+    const Vec3 clo = lo + Vec3(float(c & 1u), float((c >> 1) & 1u), float((c >> 2) & 1u)) * half;
+    return {clo, clo + half};
+  }
 
   Config config_;
   const Geometry* geometry_ = nullptr;
+  Aabb box_;
+  std::vector<Vec3> level_size_;  ///< cell extent per depth
   std::vector<Node> nodes_;
   std::vector<uint32_t> refs_;
   AccelStats stats_;
