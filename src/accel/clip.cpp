@@ -1,6 +1,7 @@
 #include "accel/clip.h"
 
 #include <array>
+#include <cmath>
 
 namespace whitted {
 
@@ -52,7 +53,25 @@ Aabb clip_to_cell(const Geometry& g, uint32_t prim, const Aabb& b, const Aabb& c
 
 bool touches_cell(const Geometry& g, uint32_t prim, const Aabb& prim_box, const Aabb& cell) {
   const Vec3 eps = 1e-6f * (cell.extent() + abs(cell.lo) + abs(cell.hi));
-  return !clip_to_cell(g, prim, prim_box, Aabb{cell.lo - eps, cell.hi + eps}).empty();
+  const Aabb wide{cell.lo - eps, cell.hi + eps};
+  bool inside = true;
+  for (int a = 0; a < 3; ++a) {
+    if (prim_box.lo[a] > wide.hi[a] || prim_box.hi[a] < wide.lo[a]) return false;
+    inside = inside && prim_box.lo[a] >= wide.lo[a] && prim_box.hi[a] <= wide.hi[a];
+  }
+  if (inside) return true;
+  if (g.kind(prim) == PrimKind::kTriangle) {
+    // Most cells in a large triangle's box miss its plane, and that test is
+    // cheap: the box's projection radius on the normal (in double, far inside eps).
+    const glm::uvec3 t = g.tri_indices[prim];
+    const DVec3 p0(g.positions[t.x]), p1(g.positions[t.y]), p2(g.positions[t.z]);
+    const DVec3 n = glm::cross(p1 - p0, p2 - p0);
+    const DVec3 c = 0.5 * (DVec3(wide.lo) + DVec3(wide.hi));
+    const DVec3 h = 0.5 * (DVec3(wide.hi) - DVec3(wide.lo));
+    const double r = std::abs(n.x) * h.x + std::abs(n.y) * h.y + std::abs(n.z) * h.z;
+    if (std::abs(glm::dot(n, c - p0)) > r * (1.0 + 1e-9)) return false;
+  }
+  return !clip_to_cell(g, prim, prim_box, wide).empty();
 }
 
 }  // namespace whitted

@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
+
+#include <tbb/parallel_for.h>
 
 namespace whitted {
 
@@ -69,7 +72,7 @@ void Grid::build(const Geometry& geometry, std::span<const Aabb> boxes,
       }
     };
     // A primitive is listed in the cells of its box range that it touches
-    // (triangles clipped exactly), each visited once per pass.
+    // (triangles clipped exactly).
     auto for_each_cell = [&](uint32_t id, auto&& visit) {
       glm::ivec3 lo, hi;
       range(boxes[id], lo, hi);
@@ -82,14 +85,27 @@ void Grid::build(const Geometry& geometry, std::span<const Aabb> boxes,
             if (single || touches_cell(geometry, id, boxes[id], cell)) visit(cell_index(x, y, z));
           }
     };
+    // One exact pass in parallel over chunks of primitives; each chunk keeps
+    // its (cell, primitive) pairs in id order, so the scatter below gives
+    // every cell an ascending list whatever the thread count.
+    constexpr size_t kChunk = 2048;
+    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> pairs((ids.size() + kChunk - 1) /
+                                                                  kChunk);
+    tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
+      const size_t end = std::min(ids.size(), (k + 1) * kChunk);
+      for (size_t i = k * kChunk; i < end; ++i)
+        for_each_cell(ids[i],
+                      [&](size_t c) { pairs[k].emplace_back(static_cast<uint32_t>(c), ids[i]); });
+    });
     std::vector<uint32_t> count(cells + 1, 0);
-    for (uint32_t id : ids) for_each_cell(id, [&](size_t c) { ++count[c]; });
+    for (const auto& chunk : pairs)
+      for (const auto& [c, id] : chunk) ++count[c];
     cell_start_.assign(cells + 1, 0);
     for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] = cell_start_[c] + count[c];
     refs_.resize(cell_start_[cells]);
     std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (uint32_t id : ids)  // ascending ids: each cell's list is sorted
-      for_each_cell(id, [&](size_t c) { refs_[fill[c]++] = id; });
+    for (const auto& chunk : pairs)
+      for (const auto& [c, id] : chunk) refs_[fill[c]++] = id;
     size_t empty = 0;
     for (size_t c = 0; c < cells; ++c) empty += count[c] == 0;
     stats_.nodes = cells;

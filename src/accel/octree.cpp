@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include <tbb/parallel_for.h>
+
 namespace whitted {
 
 Octree::Config Octree::Config::from(const AccelOptions& o) {
@@ -18,24 +20,59 @@ Octree::Config Octree::Config::from(const AccelOptions& o) {
   return c;
 }
 
-void Octree::split(uint32_t node, const Vec3& lo, std::vector<uint32_t>& prims,
-                   std::span<const Aabb> boxes, int depth) {
-  stats_.max_depth = std::max(stats_.max_depth, static_cast<size_t>(depth) + 1);
+/// Nodes and references of a subtree with subtree-local indices, so that the
+/// top levels' subtrees can be built in parallel and spliced in octant order.
+struct Octree::Part {
+  std::vector<Node> nodes;
+  std::vector<uint32_t> refs;
+  size_t leaves = 0, empty = 0, max_depth = 0;
+
+  /// Appends `o`, whose node 0 fills the reserved slot `slot` of this part.
+  void splice(uint32_t slot, Part&& o) {
+    const auto node_base = static_cast<uint32_t>(nodes.size() - 1);
+    const auto ref_base = static_cast<uint32_t>(refs.size());
+    auto moved = [&](Node n) {
+      n.index += n.interior() ? node_base : ref_base;
+      return n;
+    };
+    nodes[slot] = moved(o.nodes[0]);
+    for (size_t i = 1; i < o.nodes.size(); ++i) nodes.push_back(moved(o.nodes[i]));
+    refs.insert(refs.end(), o.refs.begin(), o.refs.end());
+    leaves += o.leaves;
+    empty += o.empty;
+    max_depth = std::max(max_depth, o.max_depth);
+  }
+};
+
+void Octree::split(Part& out, uint32_t node, const Vec3& lo, std::vector<uint32_t>& prims,
+                   std::span<const Aabb> boxes, int depth) const {
+  out.max_depth = std::max(out.max_depth, static_cast<size_t>(depth) + 1);
   auto make_leaf = [&] {
-    nodes_[node] = {static_cast<uint32_t>(refs_.size()), static_cast<uint32_t>(prims.size())};
-    refs_.insert(refs_.end(), prims.begin(), prims.end());  // ascending ids
-    ++stats_.leaves;
+    out.nodes[node] = {static_cast<uint32_t>(out.refs.size()), static_cast<uint32_t>(prims.size())};
+    out.refs.insert(out.refs.end(), prims.begin(), prims.end());  // ascending ids
+    ++out.leaves;
   };
   if (prims.size() <= static_cast<size_t>(config_.max_leaf_size) || depth >= config_.max_depth) {
     make_leaf();
     return;
   }
+  // Big cells near the root classify their octants and build their subtrees
+  // in parallel; the tree is the same for any thread count.
+  constexpr int kParallelDepth = 2;
+  constexpr size_t kParallelPrims = 4096;
+  const bool parallel = depth < kParallelDepth && prims.size() >= kParallelPrims;
   std::vector<uint32_t> child_prims[8];
-  size_t all = 0, total = 0;
-  for (unsigned c = 0; c < 8; ++c) {
+  auto classify = [&](unsigned c) {
     const Aabb cell = octant(lo, depth, c);
     for (uint32_t p : prims)
       if (touches_cell(*geometry_, p, boxes[p], cell)) child_prims[c].push_back(p);
+  };
+  if (parallel)
+    tbb::parallel_for(0u, 8u, classify);
+  else
+    for (unsigned c = 0; c < 8; ++c) classify(c);
+  size_t all = 0, total = 0;
+  for (unsigned c = 0; c < 8; ++c) {
     all += child_prims[c].size() == prims.size();
     total += child_prims[c].size();
   }
@@ -48,16 +85,29 @@ void Octree::split(uint32_t node, const Vec3& lo, std::vector<uint32_t>& prims,
   prims.shrink_to_fit();
   uint32_t mask = 0;
   for (unsigned c = 0; c < 8; ++c) mask |= uint32_t(!child_prims[c].empty()) << c;
-  const auto first = static_cast<uint32_t>(nodes_.size());
-  nodes_[node] = {first, kInterior | mask};
+  const auto first = static_cast<uint32_t>(out.nodes.size());
+  out.nodes[node] = {first, kInterior | mask};
   const int kids = std::popcount(mask);
   // Empty octants get no node; they count as the empty cells of the statistics.
-  stats_.leaves += 8u - static_cast<unsigned>(kids);
-  stats_.empty_share += 8.0 - kids;
-  nodes_.resize(nodes_.size() + static_cast<size_t>(kids));
+  out.leaves += 8u - static_cast<unsigned>(kids);
+  out.empty += 8u - static_cast<unsigned>(kids);
+  out.nodes.resize(out.nodes.size() + static_cast<size_t>(kids));
+  if (parallel) {
+    Part parts[8];
+    tbb::parallel_for(0u, 8u, [&](unsigned c) {
+      if (!(mask & (1u << c))) return;
+      parts[c].nodes.resize(1);
+      split(parts[c], 0, octant(lo, depth, c).lo, child_prims[c], boxes, depth + 1);
+    });
+    uint32_t k = first;
+    for (unsigned c = 0; c < 8; ++c)
+      if (mask & (1u << c)) out.splice(k++, std::move(parts[c]));
+    return;
+  }
   uint32_t k = first;
   for (unsigned c = 0; c < 8; ++c)
-    if (mask & (1u << c)) split(k++, octant(lo, depth, c).lo, child_prims[c], boxes, depth + 1);
+    if (mask & (1u << c))
+      split(out, k++, octant(lo, depth, c).lo, child_prims[c], boxes, depth + 1);
 }
 
 void Octree::build(const Geometry& geometry, std::span<const Aabb> boxes,
@@ -80,8 +130,14 @@ void Octree::build(const Geometry& geometry, std::span<const Aabb> boxes,
   if (!prims.empty()) {
     level_size_.assign(static_cast<size_t>(config_.max_depth) + 2, box_.extent());
     for (size_t d = 1; d < level_size_.size(); ++d) level_size_[d] = level_size_[d - 1] * 0.5f;
-    nodes_.push_back({0, 0});
-    split(0, box_.lo, prims, boxes, 0);
+    Part tree;
+    tree.nodes.resize(1);
+    split(tree, 0, box_.lo, prims, boxes, 0);
+    nodes_ = std::move(tree.nodes);
+    refs_ = std::move(tree.refs);
+    stats_.leaves = tree.leaves;
+    stats_.empty_share = double(tree.empty);
+    stats_.max_depth = tree.max_depth;
   }
   stats_.nodes = nodes_.size();
   stats_.finish_leaves(refs_.size(), nodes_.size() * sizeof(Node));

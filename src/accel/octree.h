@@ -58,8 +58,9 @@ class Octree : public TraversalVerbs<Octree> {
   friend class TraversalVerbs<Octree>;
   template <bool kAnyHit, bool kCount>
   bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
-  void split(uint32_t node, const Vec3& lo, std::vector<uint32_t>& prims,
-             std::span<const Aabb> boxes, int depth);
+  struct Part;
+  void split(Part& out, uint32_t node, const Vec3& lo, std::vector<uint32_t>& prims,
+             std::span<const Aabb> boxes, int depth) const;
   /// The box of octant c of a cell at `depth` whose low corner is `lo`.
   Aabb octant(const Vec3& lo, int depth, unsigned c) const {
     const Vec3& half = level_size_[static_cast<size_t>(depth) + 1];
