@@ -23,6 +23,7 @@ add_library(whitted_core STATIC
   geometry/quadric.cpp
   geometry/sphere.cpp
   geometry/triangle.cpp
+  image/flip.cpp
   image/heatmap.cpp
   image/image_io.cpp
   lab/bench.cpp
