@@ -15,6 +15,7 @@ add_library(whitted_core STATIC
   app/app.cpp
   app/bench_command.cpp
   app/check_command.cpp
+  app/diff_command.cpp
   app/info_command.cpp
   app/progress.cpp
   app/render_command.cpp
@@ -24,6 +25,7 @@ add_library(whitted_core STATIC
   geometry/sphere.cpp
   geometry/triangle.cpp
   image/flip.cpp
+  image/compare.cpp
   image/heatmap.cpp
   image/image_io.cpp
   lab/bench.cpp

@@ -1,5 +1,6 @@
 #include "app/app.h"
 
+#include "app/diff_command.h"
 #include "app/info_command.h"
 
 #include "app/lab_commands.h"
@@ -35,6 +36,8 @@ int run_app(int argc, const char* const* argv) {
   CLI::App* bench_cmd = add_bench_command(app, bench_args);
   InfoArgs info_args;
   CLI::App* info_cmd = add_info_command(app, info_args);
+  DiffArgs diff_args;
+  CLI::App* diff_cmd = add_diff_command(app, diff_args);
 
   try {
     app.parse(argc, argv);
@@ -55,6 +58,7 @@ int run_app(int argc, const char* const* argv) {
     if (check_cmd->parsed()) return run_check(check_args);
     if (bench_cmd->parsed()) return run_bench(bench_args);
     if (info_cmd->parsed()) return run_info(info_args);
+    if (diff_cmd->parsed()) return run_diff(diff_args);
   } catch (const InputError& e) {
     std::fprintf(stderr, "whitted: %s\n", e.what());
     return kExitBadInput;

@@ -102,6 +102,10 @@ Film cost_heatmap(const std::vector<float>& values, int width, int height) {
   return make(values, width, height, kSequential, 0.f, hi);
 }
 
+Film error_heatmap(const std::vector<float>& values, int width, int height) {
+  return make(values, width, height, kSequential, 0.f, 1.f);
+}
+
 Film difference_heatmap(const std::vector<float>& values, int width, int height) {
   float m = 0.f;
   for (float v : values) m = std::max(m, std::fabs(v));

@@ -12,6 +12,10 @@ namespace whitted {
 /// a bar along the bottom shows the scale from 0 to max, labelled.
 Film cost_heatmap(const std::vector<float>& values, int width, int height);
 
+/// The sequential map over the fixed range [0, 1] (FLIP error maps), so two
+/// heatmaps can be compared by eye.
+Film error_heatmap(const std::vector<float>& values, int width, int height);
+
 /// Diverging map (blue for negative, white for 0, red for positive) of values
 /// in [-m, m], m the largest magnitude; labelled like cost_heatmap.
 Film difference_heatmap(const std::vector<float>& values, int width, int height);

@@ -99,6 +99,43 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
   commit_temporary(tmp, target);
 }
 
+void write_raw_image(const std::string& path, int width, int height, int channels,
+                     const std::vector<float>& pixels, const std::vector<std::string>& names) {
+  const std::string ext = lower_extension(path);
+  if (!is_supported_output(path))
+    throw OutputError(path + ": unsupported output format '" + ext + "' (expected .exr or .png)");
+  const fs::path target(path);
+  const fs::path tmp = temporary_sibling(target);
+  auto out = OIIO::ImageOutput::create(ext.substr(1));
+  if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
+  const bool exr = ext == ".exr";
+  OIIO::ImageSpec spec(width, height, channels,
+                       exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  for (int c = 0; c < channels && c < static_cast<int>(names.size()); ++c)
+    spec.channelnames[static_cast<size_t>(c)] = names[static_cast<size_t>(c)];
+  if (exr) spec.attribute("compression", "zip");
+  bool ok = out->open(tmp.string(), spec);
+  if (ok) {
+    if (exr) {
+      ok = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
+    } else {
+      std::vector<uint8_t> bytes(pixels.size());
+      for (size_t i = 0; i < bytes.size(); ++i) {
+        const float v = std::isnan(pixels[i]) ? 0.f : std::clamp(pixels[i], 0.f, 1.f);
+        bytes[i] = static_cast<uint8_t>(std::lround(v * 255.f));
+      }
+      ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+    }
+    ok = out->close() && ok;
+  }
+  if (!ok) {
+    std::string err = out->geterror();
+    discard_temporary(tmp);
+    throw OutputError(path + ": cannot write image: " + (err.empty() ? "unknown error" : err));
+  }
+  commit_temporary(tmp, target);
+}
+
 ImageData read_image(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
