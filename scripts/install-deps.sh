@@ -11,6 +11,12 @@ packages=(
   libtinyobjloader-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
 
+# The HTML regression report is checked in a real browser; only the test
+# command asks for it (--with-browser), so rendering does not pull Chromium in.
+if [ "${1:-}" = "--with-browser" ]; then
+  packages+=(chromium chromium-driver)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -6,7 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-./scripts/install-deps.sh
+./scripts/install-deps.sh --with-browser
+# The report's browser test must run here, not skip.
+export WHITTED_REQUIRE_BROWSER=1
 
 echo "== format check (clang-format)"
 git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror

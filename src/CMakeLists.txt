@@ -18,6 +18,7 @@ add_library(whitted_core STATIC
   app/diff_command.cpp
   app/info_command.cpp
   app/progress.cpp
+  app/regress_command.cpp
   app/render_command.cpp
   app/stats_json.cpp
   core/atomic_file.cpp
@@ -31,6 +32,8 @@ add_library(whitted_core STATIC
   lab/bench.cpp
   lab/cross_check.cpp
   lab/ray_sets.cpp
+  lab/regress.cpp
+  lab/regress_report.cpp
   render/optics.cpp
   render/plan.cpp
   render/renderer.cpp

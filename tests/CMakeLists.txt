@@ -8,6 +8,7 @@ add_executable(whitted_tests
   accel/structure_edge_cases_test.cpp
   app/lab_commands_test.cpp
   app/app_test.cpp
+  app/regress_test.cpp
   core/aabb_test.cpp
   geometry/quadric_test.cpp
   geometry/self_intersection_test.cpp
@@ -34,5 +35,20 @@ target_link_libraries(whitted_tests PRIVATE whitted_core whitted_warnings GTest:
 target_compile_definitions(whitted_tests PRIVATE
   WHITTED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WHITTED_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  WHITTED_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  WHITTED_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  WHITTED_BINARY="$<TARGET_FILE:whitted>")
+add_dependencies(whitted_tests whitted)
 gtest_discover_tests(whitted_tests DISCOVERY_TIMEOUT 60)
+
+# The project's image regression suite (tests/images): one test per scene,
+# labelled `render`; `WHITTED_TEST_UPDATE=1 ctest -L render` rewrites the references.
+file(GLOB regress_cases RELATIVE ${PROJECT_SOURCE_DIR}/tests/images CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/tests/images/*.regress.json)
+foreach(case ${regress_cases})
+  string(REPLACE ".regress.json" "" name ${case})
+  add_test(NAME render.${name}
+           COMMAND whitted regress tests/images --filter ${name}
+                   --output-dir ${PROJECT_BINARY_DIR}/test-report/${name}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(render.${name} PROPERTIES LABELS render)
+endforeach()

@@ -2,6 +2,7 @@
 
 #include "app/diff_command.h"
 #include "app/info_command.h"
+#include "app/regress_command.h"
 
 #include "app/lab_commands.h"
 #include "app/render_command.h"
@@ -38,6 +39,8 @@ int run_app(int argc, const char* const* argv) {
   CLI::App* info_cmd = add_info_command(app, info_args);
   DiffArgs diff_args;
   CLI::App* diff_cmd = add_diff_command(app, diff_args);
+  RegressArgs regress_args;
+  CLI::App* regress_cmd = add_regress_command(app, regress_args);
 
   try {
     app.parse(argc, argv);
@@ -59,6 +62,7 @@ int run_app(int argc, const char* const* argv) {
     if (bench_cmd->parsed()) return run_bench(bench_args);
     if (info_cmd->parsed()) return run_info(info_args);
     if (diff_cmd->parsed()) return run_diff(diff_args);
+    if (regress_cmd->parsed()) return run_regress(regress_args);
   } catch (const InputError& e) {
     std::fprintf(stderr, "whitted: %s\n", e.what());
     return kExitBadInput;

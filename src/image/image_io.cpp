@@ -100,7 +100,8 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
 }
 
 void write_raw_image(const std::string& path, int width, int height, int channels,
-                     const std::vector<float>& pixels, const std::vector<std::string>& names) {
+                     const std::vector<float>& pixels, const std::vector<std::string>& names,
+                     bool half) {
   const std::string ext = lower_extension(path);
   if (!is_supported_output(path))
     throw OutputError(path + ": unsupported output format '" + ext + "' (expected .exr or .png)");
@@ -109,8 +110,9 @@ void write_raw_image(const std::string& path, int width, int height, int channel
   auto out = OIIO::ImageOutput::create(ext.substr(1));
   if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
   const bool exr = ext == ".exr";
-  OIIO::ImageSpec spec(width, height, channels,
-                       exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(
+      width, height, channels,
+      exr ? (half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT) : OIIO::TypeDesc::UINT8);
   for (int c = 0; c < channels && c < static_cast<int>(names.size()); ++c)
     spec.channelnames[static_cast<size_t>(c)] = names[static_cast<size_t>(c)];
   if (exr) spec.attribute("compression", "zip");

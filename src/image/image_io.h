@@ -41,10 +41,12 @@ struct NamedChannel {
 void write_image(const std::string& path, const Film& film, const ImageMetadata& meta,
                  const std::vector<NamedChannel>& extra = {});
 
-/// Writes raw float channels (a difference image): EXR keeps them as float,
-/// PNG quantises them to 8 bits as they are, with no transfer curve.
+/// Writes raw float channels (a difference image, a reference): EXR keeps
+/// them as float (or half with `half`), PNG quantises them to 8 bits as they
+/// are, with no transfer curve.
 void write_raw_image(const std::string& path, int width, int height, int channels,
-                     const std::vector<float>& pixels, const std::vector<std::string>& names);
+                     const std::vector<float>& pixels, const std::vector<std::string>& names,
+                     bool half = false);
 
 struct ImageData {
   int width = 0;
