@@ -234,17 +234,31 @@ int run_regress(const RegressArgs& given) {
           read_text((out / "new" / (c.name + ".stats.json")).string()), nullptr, false);
       const std::string ref_stats_path = (refs / (c.name + ".stats.json")).string();
       if (args.update) {
-        fs::create_directories(refs);
-        write_raw_image(r.ref_image, now.width, now.height, now.channels, now.pixels,
-                        now.channel_names, /*half=*/true);
         // Only what should not change between runs: no timings.
         nlohmann::json kept = nlohmann::json::object();
         for (const char* key : {"scene", "image", "spp", "max_depth", "lights", "accel",
-                                "primitives", "plan", "rays", "hits"})
+                                "primitives", "plan", "rays", "hits", "deepest_depth"})
           if (new_stats.is_object() && new_stats.contains(key)) kept[key] = new_stats[key];
-        write_text_file(ref_stats_path, kept.dump(2) + "\n");
-        r.status = RegressStatus::kUpdated;
-        r.detail = "reference rewritten (--update)";
+        const std::string stats_text = kept.dump(2) + "\n";
+        // An unchanged reference is left alone (its file would differ only in DateTime).
+        bool same = fs::exists(r.ref_image) && fs::exists(ref_stats_path) &&
+                    read_text(ref_stats_path) == stats_text;
+        if (same) {
+          const ImageData old = read_image(r.ref_image);
+          same = old.width == now.width && old.height == now.height &&
+                 old.channels == now.channels && old.pixels == now.pixels;
+        }
+        if (same) {
+          r.status = RegressStatus::kPassed;
+          r.detail = "reference unchanged (--update)";
+        } else {
+          fs::create_directories(refs);
+          write_raw_image(r.ref_image, now.width, now.height, now.channels, now.pixels,
+                          now.channel_names, /*half=*/true);
+          write_text_file(ref_stats_path, stats_text);
+          r.status = RegressStatus::kUpdated;
+          r.detail = "reference rewritten (--update)";
+        }
       } else if (!fs::exists(r.ref_image)) {
         r.status = RegressStatus::kNoReference;
         r.detail = "no reference " + r.ref_image + "; create it with --update";

@@ -32,6 +32,7 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
                {"refraction", c.of(RayKind::kRefraction)},
                {"total", c.total()}};
   j["hits"] = {{"camera", c.camera_hits}};
+  j["deepest_depth"] = c.deepest;
   j["mrays_per_s"] = mrays_per_second(r);
   j["plan"] = {{"shadow_rays", r.plan.shadow_rays},
                {"reflection", r.plan.reflection},

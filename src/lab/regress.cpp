@@ -264,6 +264,10 @@ std::vector<std::string> explain_stats(const nlohmann::json& ref, const nlohmann
   };
   compare_group("rays", "rays");
   compare_group("hits", "hits");
+  if (ref.contains("deepest_depth") && now.contains("deepest_depth") &&
+      ref["deepest_depth"] != now["deepest_depth"])
+    lines.push_back("deepest ray depth reached " + ref["deepest_depth"].dump() + " -> " +
+                    now["deepest_depth"].dump());
   for (const char* key : {"max_depth", "spp", "lights"}) {
     if (ref.contains(key) && now.contains(key) && ref[key] != now[key])
       lines.push_back(std::string(key) + " " + ref[key].dump() + " -> " + now[key].dump());

@@ -12,8 +12,10 @@ namespace whitted {
 struct RayCounters {
   std::array<uint64_t, static_cast<size_t>(RayKind::kCount)> rays{};
   uint64_t camera_hits = 0;
+  int deepest = 0;  ///< the largest depth any traced ray had (camera rays: 1)
 
   void count(RayKind k) { ++rays[static_cast<size_t>(k)]; }
+  void reached(int depth) { deepest = depth > deepest ? depth : deepest; }
   uint64_t of(RayKind k) const { return rays[static_cast<size_t>(k)]; }
   uint64_t total() const {
     uint64_t t = 0;
@@ -23,6 +25,7 @@ struct RayCounters {
   RayCounters& operator+=(const RayCounters& o) {
     for (size_t i = 0; i < rays.size(); ++i) rays[i] += o.rays[i];
     camera_hits += o.camera_hits;
+    reached(o.deepest);
     return *this;
   }
 };

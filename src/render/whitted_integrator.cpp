@@ -73,6 +73,7 @@ Color WhittedIntegrator<kCount>::texture_at(const Material& m, const Ray& ray, c
 template <bool kCount>
 Color WhittedIntegrator<kCount>::trace_camera(const Ray& ray, TraceContext& ctx) const {
   ctx.counters.count(RayKind::kCamera);
+  ctx.counters.reached(1);
   Hit hit{ray.tmax};
   if (!intersect(ray, hit, ctx)) return scene_.settings.background;
   ++ctx.counters.camera_hits;
@@ -129,6 +130,7 @@ void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int d
   const Color w = weight * k;
   if (max_component(w) < scene_.settings.min_contribution) return;
   ctx.counters.count(kind);
+  ctx.counters.reached(depth + 1);
   out += k * trace(Ray{origin, dir, 0.f, kInfinity}, depth + 1, w, travelled, media, ctx);
 }
 

@@ -209,6 +209,11 @@ TEST(RegressStats, ExplainsRayAndHitChanges) {
   ASSERT_EQ(why.size(), 1u);
   EXPECT_EQ(why[0], "shadow rays 80 -> 40 (-50.0%)");
   EXPECT_TRUE(explain_stats(a, a).empty());
+  nlohmann::json deeper = a, shallower = a;
+  deeper["deepest_depth"] = 5;
+  shallower["deepest_depth"] = 3;
+  EXPECT_EQ(explain_stats(deeper, shallower),
+            std::vector<std::string>{"deepest ray depth reached 5 -> 3"});
 }
 
 }  // namespace
