@@ -31,6 +31,7 @@ add_library(whitted_core STATIC
   image/image_io.cpp
   lab/bench.cpp
   lab/cross_check.cpp
+  lab/oracle.cpp
   lab/ray_sets.cpp
   lab/regress.cpp
   lab/regress_report.cpp

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include <tbb/parallel_invoke.h>
+#include <tbb/parallel_sort.h>
 
 namespace whitted {
 
@@ -284,7 +285,7 @@ void KdTree::build(const Geometry& geometry, std::span<const Aabb> boxes,
         KdBuilder::add_events(i, boxes[i], events);
         ++n;
       }
-    std::sort(events.begin(), events.end());
+    tbb::parallel_sort(events.begin(), events.end());  // a total order: same result
     const int max_depth = config_.max_depth > 0
                               ? config_.max_depth
                               : static_cast<int>(std::lround(8 + 1.3 * std::log2(double(n))));

@@ -90,10 +90,14 @@ int run_check(const CheckArgs& a) {
     const double share = r.rays ? 100.0 * double(r.agree) / double(r.rays) : 100.0;
     std::string verdict = r.identical_required ? (r.passed ? "identical" : "DIFFERENT")
                                                : (r.passed ? "agrees" : "DISAGREES");
-    char extra[160] = "";
+    char extra[256] = "";
     if (!r.identical_required)
-      std::snprintf(extra, sizeof extra, " (%.4f%%; |dt| ulps p50 %.0f p99 %.0f max %.0f)", share,
-                    r.dt_ulps_p50, r.dt_ulps_p99, r.dt_ulps_max);
+      std::snprintf(extra, sizeof extra,
+                    " (%.4f%%; oracle: %llu excused, %llu in-house wrong; |dt| ulps p50 %.0f p99 "
+                    "%.0f max %.0f)",
+                    share, static_cast<unsigned long long>(r.excused),
+                    static_cast<unsigned long long>(r.in_house_wrong), r.dt_ulps_p50, r.dt_ulps_p99,
+                    r.dt_ulps_max);
     else if (r.stride > 1)
       std::snprintf(extra, sizeof extra, " (every %zu-th ray: brute force on %u primitives)",
                     r.stride, scene.geometry.bounded_count());
@@ -109,6 +113,8 @@ int run_check(const CheckArgs& a) {
         {"agree", r.agree},
         {"disagree", r.disagree},
         {"classified", r.classified},
+        {"oracle",
+         {{"rays", r.oracle_rays}, {"excused", r.excused}, {"in_house_wrong", r.in_house_wrong}}},
         {"by_kind", r.disagree_by_kind},
         {"passed", r.passed},
         {"stride", r.stride},

@@ -1,5 +1,8 @@
 #include "geometry/triangle.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace whitted {
 
 namespace {
@@ -10,6 +13,49 @@ namespace {
 /// what makes the test watertight (the double fallback of Woop et al. always on).
 double edge_function(Vec3 a, Vec3 b) {
   return static_cast<double>(a.x) * b.y - static_cast<double>(a.y) * b.x;
+}
+
+/// The ray's distance to the triangle's plane in double (transform, edge
+/// functions and t from the same float inputs), when it is certainly positive:
+/// pbrt-v4's error bound on t, evaluated for double rounding.
+bool t_in_double(const PreparedRay& pr, Vec3 p0, Vec3 p1, Vec3 p2, double& t_out) {
+  const Ray& r = pr.ray;
+  const int kx = pr.kx, ky = pr.ky, kz = pr.kz;
+  const double sz = 1.0 / double(r.dir[kz]);
+  const double sx = -double(r.dir[kx]) * sz, sy = -double(r.dir[ky]) * sz;
+  DVec3 q[3];
+  const Vec3 p[3] = {p0, p1, p2};
+  for (int i = 0; i < 3; ++i) {
+    const double z = double(p[i][kz]) - double(r.org[kz]);
+    q[i] = {double(p[i][kx]) - double(r.org[kx]) + sx * z,
+            double(p[i][ky]) - double(r.org[ky]) + sy * z, z * sz};
+  }
+  const double e0 = q[1].x * q[2].y - q[1].y * q[2].x;
+  const double e1 = q[2].x * q[0].y - q[2].y * q[0].x;
+  const double e2 = q[0].x * q[1].y - q[0].y * q[1].x;
+  const double det = e0 + e1 + e2;
+  if (det == 0.0 || !std::isfinite(det)) return false;
+  const double t = (e0 * q[0].z + e1 * q[1].z + e2 * q[2].z) / det;
+  double max_x = 0, max_y = 0, max_z = 0;
+  for (const DVec3& v : q) {
+    max_x = std::max(max_x, std::abs(v.x));
+    max_y = std::max(max_y, std::abs(v.y));
+    max_z = std::max(max_z, std::abs(v.z));
+  }
+  const double max_e = std::max({std::abs(e0), std::abs(e1), std::abs(e2)});
+  constexpr double u = 0x1p-53;  // double rounding unit; gamma(n) = n u / (1 - n u)
+  auto g = [&](int n) { return n * u / (1 - n * u); };
+  const double dz = g(3) * max_z;
+  const double dx = g(5) * (max_x + std::abs(sx) * max_z),
+               dy = g(5) * (max_y + std::abs(sy) * max_z);
+  const double de = 2 * (g(2) * max_x * max_y + dy * max_x + dx * max_y);
+  const double dt = 3 * (g(3) * max_e * max_z + de * max_z + dz * max_e) / std::abs(det);
+  t_out = t;
+  // A hit within a few float ulps of the origin's coordinates cannot be told
+  // from the surface the ray leaves (the float origin itself is only that
+  // precise): still rejected, as the float bound did, so no self-hits return.
+  const double origin_ulps = 8 * 0x1p-24 * double(max_component(abs(r.org)));
+  return t > dt && t * double(glm::length(r.dir)) > origin_ulps;
 }
 
 }  // namespace
@@ -66,7 +112,18 @@ bool intersect_triangle(const PreparedRay& pr, Vec3 p0, Vec3 p1, Vec3 p2, float 
         static_cast<float>(std::fmax(std::fabs(e0), std::fmax(std::fabs(e1), std::fabs(e2))));
     const float delta_t = 3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) *
                           static_cast<float>(std::fabs(inv_det));
-    if (t <= delta_t) return false;
+    // The float bound grows with the triangle's size, so near the origin it also
+    // drops real hits (a shadow ray leaving a surface 5 mm above a 2 km ground
+    // quad), and there the float t itself is off by up to that much. In doubt,
+    // t is recomputed in double from the same float inputs, where the same bound
+    // is ~1e-9 of the float one; the edge decision stays the float one above
+    // (watertightness depends on it).
+    if (t <= delta_t) {
+      double td = 0.0;
+      if (!t_in_double(pr, p0, p1, p2, td)) return false;
+      t = static_cast<float>(td);
+      if (!(t > 0.f) || !(t < tmax)) return false;
+    }
   }
 
   out.t = t;

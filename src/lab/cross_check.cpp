@@ -1,6 +1,7 @@
 #include "lab/cross_check.h"
 
 #include "geometry/offset.h"
+#include "lab/oracle.h"
 #include "render/optics.h"
 
 #include <tbb/parallel_for.h>
@@ -163,7 +164,32 @@ CheckResult cross_check(const Scene& scene, const std::vector<RaySet>& sets,
         if (cx.hit) cx = answer(a, closest, set.rays[i]);
         if (cy.hit) cy = answer(b, closest, set.rays[i]);
       }
-      const std::string cause = classify(scene, set.rays[i], cx, cy);
+      std::string cause = classify(scene, set.rays[i], cx, cy);
+      if (!res.identical_required && res.oracle_rays < options.max_oracle_rays) {
+        ++res.oracle_rays;
+        const Ray& ray = set.rays[i];
+        const OracleAnswer o = set.any_hit ? oracle_occluded(scene.geometry, ray)
+                                           : oracle_closest(scene.geometry, ray);
+        const bool a_is_embree = accel == EmbreeAccel::kName;
+        const RayAnswer& in_house = a_is_embree ? y : x;
+        const RayAnswer& embree = a_is_embree ? x : y;
+        auto matches = [&](const RayAnswer& r) {
+          if (o.verdict != OracleVerdict::kHit) return !r.hit;
+          return r.hit && (set.any_hit || r.prim == o.prim);
+        };
+        if (o.verdict == OracleVerdict::kAmbiguous) {
+          cause = "ambiguous per the oracle (" + o.why + ")";
+          ++res.excused;
+        } else if (matches(in_house)) {
+          cause = "Embree wrong per the oracle: " + cause;
+          ++res.excused;
+        } else if (matches(embree)) {
+          cause = "in-house wrong per the oracle: " + cause;
+          ++res.in_house_wrong;
+        } else {
+          cause = "both differ from the oracle: " + cause;
+        }
+      }
       ++res.classified[cause];
       if (res.examples.size() < options.max_examples)
         res.examples.push_back({set.name, i, set.rays[i], x, y, cause});
@@ -175,9 +201,11 @@ CheckResult cross_check(const Scene& scene, const std::vector<RaySet>& sets,
     res.dt_ulps_p99 = ulps[std::min(ulps.size() - 1, static_cast<size_t>(ulps.size() * 0.99))];
     res.dt_ulps_max = ulps.back();
   }
-  res.passed = res.identical_required ? res.disagree == 0
-                                      : res.rays == 0 || double(res.agree) / double(res.rays) >=
-                                                             options.embree_min_agreement;
+  res.passed = res.identical_required
+                   ? res.disagree == 0
+                   : res.in_house_wrong == 0 &&
+                         (res.rays == 0 || double(res.agree + res.excused) / double(res.rays) >=
+                                               options.embree_min_agreement);
   return res;
 }
 

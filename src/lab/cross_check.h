@@ -37,6 +37,9 @@ struct CheckResult {
   double dt_ulps_p50 = 0, dt_ulps_p99 = 0,
          dt_ulps_max = 0;              ///< over rays hitting the same primitive
   std::vector<Disagreement> examples;  ///< the first few
+  /// Against Embree, each disagreement is put to the double-precision oracle:
+  /// those it calls AMBIGUOUS or decides for the in-house answer are excused.
+  uint64_t oracle_rays = 0, excused = 0, in_house_wrong = 0;
   bool identical_required = false;
   bool passed = false;
 };
@@ -45,7 +48,10 @@ struct CheckOptions {
   size_t rays = 200000;  ///< approximate total over all ray kinds
   uint64_t seed = 1;
   AccelOptions accel_options;
+  /// Share of rays Embree must agree on, counting disagreements the oracle
+  /// excuses as agreement; and none may be an in-house answer the oracle refutes.
   double embree_min_agreement = 0.9999;
+  size_t max_oracle_rays = 20000;  ///< brute force in double per ray: a budget
   size_t max_examples = 20;
   /// Brute force costs rays x primitives tests; above this many the comparison
   /// against list uses an evenly strided subset of every ray set (reported).

@@ -86,6 +86,8 @@ TEST_P(Conformance, EmbreeAgreesOnNearlyEveryRay) {
     opt.accel_options.set("embree", "spheres", spheres);
     CheckResult r = cross_check(scene, sets, "bvh", "embree", opt);
     EXPECT_GE(double(r.agree) / double(r.rays), 0.9999) << spheres << " spheres";
+    EXPECT_EQ(r.in_house_wrong, 0u) << spheres << " spheres";
+    EXPECT_TRUE(r.passed);
   }
 }
 
@@ -139,6 +141,22 @@ TEST_P(SpdConformance, EveryInHouseStructureIsIdenticalToList) {
     CheckResult r = cross_check(scene, sets, name, "list", opt);
     EXPECT_EQ(r.disagree, 0u) << name << " on " << GetParam();
   }
+}
+
+TEST_P(SpdConformance, EmbreeDisagreementsAreAllExplainedByTheOracle) {
+  const std::string path = std::string(WHITTED_SHARED_DIR) + "/scenes/spd/" + GetParam() + ".nff";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "../shared/scenes/spd not present";
+  Scene scene = load_scene(path);
+  CheckOptions opt;
+  opt.rays = 10000;
+  const SceneIntersector reference(scene.geometry, build_accelerator("bvh", scene.geometry));
+  const std::vector<RaySet> sets = check_ray_sets(scene, reference, opt);
+  const CheckResult r = cross_check(scene, sets, "bvh", "embree", opt);
+  // Every disagreement went to the oracle; none refutes our answer (on shells,
+  // touching spheres make hundreds of contacts within rounding: AMBIGUOUS).
+  EXPECT_EQ(r.oracle_rays, r.disagree);
+  EXPECT_EQ(r.in_house_wrong, 0u) << GetParam();
+  EXPECT_TRUE(r.passed) << GetParam() << ": " << r.agree << " + " << r.excused << " of " << r.rays;
 }
 
 INSTANTIATE_TEST_SUITE_P(Spd, SpdConformance,

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace whitted {
@@ -45,6 +46,28 @@ TEST(Triangle, OriginOnTheTriangleDoesNotHitItself) {
   EXPECT_FALSE(intersect_triangle({{0.2f, 0.2f, 0.f}, {0, 0, 1}}, kP0, kP1, kP2, kInfinity, h));
   EXPECT_FALSE(
       intersect_triangle({{0.2f, 0.2f, 0.f}, {0.3f, 0.1f, -1}}, kP0, kP1, kP2, kInfinity, h));
+}
+
+TEST(Triangle, HugeTriangleHitNearTheOriginIsKeptWithAnAccurateDistance) {
+  // A ray leaving a point 5 mm above a 2 km ground triangle (found by whitted
+  // check on teapot-stadium: the float error bound on t, which grows with the
+  // triangle, rejected this hit and had t off by 0.3 %).
+  const Vec3 a{-1000.f, -6.f, -1014.f}, b{1000.f, -6.f, 986.f}, c{1000.f, -6.f, -1014.f};
+  const Ray r{{701.1729125976562f, -5.9948649406433105f, 530.1258544921875f},
+              {-0.7065466642379761f, -0.5876960754394531f, 0.3942146599292755f}};
+  TriangleHit h;
+  ASSERT_TRUE(intersect_triangle(r, a, b, c, kInfinity, h));
+  const double exact = (double(r.org.y) + 6.0) / -double(r.dir.y);
+  EXPECT_NEAR(h.t, exact, 1e-6 * exact);
+}
+
+TEST(Triangle, HugeTriangleStillRejectsHitsWithinTheOriginsRounding) {
+  // Leaving the same triangle from a point on it (to float precision): the
+  // plane is crossed within an ulp of the origin, which is a self-hit.
+  const Vec3 a{-1000.f, -6.f, -1014.f}, b{1000.f, -6.f, 986.f}, c{1000.f, -6.f, -1014.f};
+  const Ray r{{701.17291f, std::nextafter(-6.f, 0.f), 530.12585f}, {-0.7f, -0.6f, 0.39f}};
+  TriangleHit h;
+  EXPECT_FALSE(intersect_triangle(r, a, b, c, kInfinity, h));
 }
 
 TEST(Triangle, DegenerateTrianglesNeverHit) {
