@@ -22,6 +22,35 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+std::string checked_extension(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext != ".exr" && ext != ".png")
+    throw OutputError(path + ": unsupported output format '" + ext + "' (expected .exr or .png)");
+  return ext;
+}
+
+/// Writes through a temporary sibling renamed over `path` only once `write`
+/// has succeeded, so an existing image is never replaced by a partial one.
+template <class Write>
+void write_through_temporary(const std::string& path, const OIIO::ImageSpec& spec, Write&& write) {
+  const std::string ext = lower_extension(path);
+  const fs::path target(path);
+  const fs::path tmp = temporary_sibling(target);
+  auto out = OIIO::ImageOutput::create(ext.substr(1));
+  if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
+  bool ok = out->open(tmp.string(), spec);
+  if (ok) {
+    ok = write(*out);
+    ok = out->close() && ok;
+  }
+  if (!ok) {
+    std::string err = out->geterror();
+    discard_temporary(tmp);
+    throw OutputError(path + ": cannot write image: " + (err.empty() ? "unknown error" : err));
+  }
+  commit_temporary(tmp, target);
+}
+
 }  // namespace
 
 float linear_to_srgb(float v) {
@@ -37,15 +66,7 @@ bool is_supported_output(const std::string& path) {
 
 void write_image(const std::string& path, const Film& film, const ImageMetadata& meta,
                  const std::vector<NamedChannel>& extra) {
-  const std::string ext = lower_extension(path);
-  if (!is_supported_output(path))
-    throw OutputError(path + ": unsupported output format '" + ext + "' (expected .exr or .png)");
-  const fs::path target(path);
-  const fs::path tmp = temporary_sibling(target);
-
-  auto out = OIIO::ImageOutput::create(ext.substr(1));
-  if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
-  const bool exr = ext == ".exr";
+  const bool exr = checked_extension(path) == ".exr";
   const int channels = 3 + (exr ? static_cast<int>(extra.size()) : 0);
   OIIO::ImageSpec spec(film.width, film.height, channels,
                        exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
@@ -70,8 +91,7 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
     spec.attribute("oiio:ColorSpace", "sRGB");
   }
 
-  bool ok = out->open(tmp.string(), spec);
-  if (ok) {
+  write_through_temporary(path, spec, [&](OIIO::ImageOutput& out) {
     if (exr && !extra.empty()) {
       const size_t n = static_cast<size_t>(film.width) * film.height;
       std::vector<float> interleaved(n * channels);
@@ -80,62 +100,35 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
         for (size_t e = 0; e < extra.size(); ++e)
           interleaved[i * channels + 3 + e] = (*extra[e].values)[i];
       }
-      ok = out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data());
-    } else if (exr) {
-      ok = out->write_image(OIIO::TypeDesc::FLOAT, film.rgb.data());
-    } else {
-      std::vector<uint8_t> bytes(film.rgb.size());
-      for (size_t i = 0; i < bytes.size(); ++i)
-        bytes[i] = static_cast<uint8_t>(std::lround(linear_to_srgb(film.rgb[i]) * 255.f));
-      ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+      return out.write_image(OIIO::TypeDesc::FLOAT, interleaved.data());
     }
-    ok = out->close() && ok;
-  }
-  if (!ok) {
-    std::string err = out->geterror();
-    discard_temporary(tmp);
-    throw OutputError(path + ": cannot write image: " + (err.empty() ? "unknown error" : err));
-  }
-  commit_temporary(tmp, target);
+    if (exr) return out.write_image(OIIO::TypeDesc::FLOAT, film.rgb.data());
+    std::vector<uint8_t> bytes(film.rgb.size());
+    for (size_t i = 0; i < bytes.size(); ++i)
+      bytes[i] = static_cast<uint8_t>(std::lround(linear_to_srgb(film.rgb[i]) * 255.f));
+    return out.write_image(OIIO::TypeDesc::UINT8, bytes.data());
+  });
 }
 
 void write_raw_image(const std::string& path, int width, int height, int channels,
                      const std::vector<float>& pixels, const std::vector<std::string>& names,
                      bool half) {
-  const std::string ext = lower_extension(path);
-  if (!is_supported_output(path))
-    throw OutputError(path + ": unsupported output format '" + ext + "' (expected .exr or .png)");
-  const fs::path target(path);
-  const fs::path tmp = temporary_sibling(target);
-  auto out = OIIO::ImageOutput::create(ext.substr(1));
-  if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
-  const bool exr = ext == ".exr";
+  const bool exr = checked_extension(path) == ".exr";
   OIIO::ImageSpec spec(
       width, height, channels,
       exr ? (half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT) : OIIO::TypeDesc::UINT8);
   for (int c = 0; c < channels && c < static_cast<int>(names.size()); ++c)
     spec.channelnames[static_cast<size_t>(c)] = names[static_cast<size_t>(c)];
   if (exr) spec.attribute("compression", "zip");
-  bool ok = out->open(tmp.string(), spec);
-  if (ok) {
-    if (exr) {
-      ok = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
-    } else {
-      std::vector<uint8_t> bytes(pixels.size());
-      for (size_t i = 0; i < bytes.size(); ++i) {
-        const float v = std::isnan(pixels[i]) ? 0.f : std::clamp(pixels[i], 0.f, 1.f);
-        bytes[i] = static_cast<uint8_t>(std::lround(v * 255.f));
-      }
-      ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+  write_through_temporary(path, spec, [&](OIIO::ImageOutput& out) {
+    if (exr) return out.write_image(OIIO::TypeDesc::FLOAT, pixels.data());
+    std::vector<uint8_t> bytes(pixels.size());
+    for (size_t i = 0; i < bytes.size(); ++i) {
+      const float v = std::isnan(pixels[i]) ? 0.f : std::clamp(pixels[i], 0.f, 1.f);
+      bytes[i] = static_cast<uint8_t>(std::lround(v * 255.f));
     }
-    ok = out->close() && ok;
-  }
-  if (!ok) {
-    std::string err = out->geterror();
-    discard_temporary(tmp);
-    throw OutputError(path + ": cannot write image: " + (err.empty() ? "unknown error" : err));
-  }
-  commit_temporary(tmp, target);
+    return out.write_image(OIIO::TypeDesc::UINT8, bytes.data());
+  });
 }
 
 ImageData read_image(const std::string& path) {

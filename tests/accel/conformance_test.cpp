@@ -10,7 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
+#include <filesystem>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -128,14 +129,29 @@ namespace {
 
 class SpdConformance : public testing::TestWithParam<std::string> {};
 
+/// The SPD scene of the parameter and check's ray sets over it (10,000 rays).
+struct SpdCase {
+  Scene scene;
+  CheckOptions options;
+  std::vector<RaySet> sets;
+};
+
+std::optional<SpdCase> load_spd(const std::string& name) {
+  const std::string path = std::string(WHITTED_SHARED_DIR) + "/scenes/spd/" + name + ".nff";
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  SpdCase c{load_scene(path), {}, {}};
+  c.options.rays = 10000;
+  const SceneIntersector reference(c.scene.geometry, build_accelerator("bvh", c.scene.geometry));
+  c.sets = check_ray_sets(c.scene, reference, c.options);
+  return c;
+}
+
 TEST_P(SpdConformance, EveryInHouseStructureIsIdenticalToList) {
-  const std::string path = std::string(WHITTED_SHARED_DIR) + "/scenes/spd/" + GetParam() + ".nff";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "../shared/scenes/spd not present";
-  Scene scene = load_scene(path);
-  CheckOptions opt;
-  opt.rays = 10000;
-  const SceneIntersector reference(scene.geometry, build_accelerator("bvh", scene.geometry));
-  const std::vector<RaySet> sets = check_ray_sets(scene, reference, opt);
+  const std::optional<SpdCase> spd = load_spd(GetParam());
+  if (!spd) GTEST_SKIP() << "../shared/scenes/spd not present";
+  const Scene& scene = spd->scene;
+  const CheckOptions& opt = spd->options;
+  const std::vector<RaySet>& sets = spd->sets;
   for (const std::string& name : accelerator_names()) {
     if (!is_in_house(name) || name == "list") continue;
     CheckResult r = cross_check(scene, sets, name, "list", opt);
@@ -144,14 +160,9 @@ TEST_P(SpdConformance, EveryInHouseStructureIsIdenticalToList) {
 }
 
 TEST_P(SpdConformance, EmbreeDisagreementsAreAllExplainedByTheOracle) {
-  const std::string path = std::string(WHITTED_SHARED_DIR) + "/scenes/spd/" + GetParam() + ".nff";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "../shared/scenes/spd not present";
-  Scene scene = load_scene(path);
-  CheckOptions opt;
-  opt.rays = 10000;
-  const SceneIntersector reference(scene.geometry, build_accelerator("bvh", scene.geometry));
-  const std::vector<RaySet> sets = check_ray_sets(scene, reference, opt);
-  const CheckResult r = cross_check(scene, sets, "bvh", "embree", opt);
+  const std::optional<SpdCase> spd = load_spd(GetParam());
+  if (!spd) GTEST_SKIP() << "../shared/scenes/spd not present";
+  const CheckResult r = cross_check(spd->scene, spd->sets, "bvh", "embree", spd->options);
   // Every disagreement went to the oracle; none refutes our answer (on shells,
   // touching spheres make hundreds of contacts within rounding: AMBIGUOUS).
   EXPECT_EQ(r.oracle_rays, r.disagree);

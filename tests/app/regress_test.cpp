@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace whitted {
@@ -110,8 +109,9 @@ TEST_F(RegressSuite, MovedGeometryIsExplainedByRayCounts) {
   const RegressRun r = regress({suite, "--output-dir", out, "--filter", "alpha"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.out.find("beta"), std::string::npos) << "filtered out";
-  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"((shadow|camera) (rays|hits) \d+ -> \d+)")))
-      << r.out;
+  const bool explained = r.out.find("shadow rays ") != std::string::npos ||
+                         r.out.find("camera hits ") != std::string::npos;
+  EXPECT_TRUE(explained && r.out.find(" -> ") != std::string::npos) << r.out;
 }
 
 TEST_F(RegressSuite, BrokenSceneIsNoOutputWithItsError) {
@@ -174,12 +174,14 @@ TEST_F(RegressSuite, ReportRendersInARealBrowser) {
       0);
   const std::string after_load = read_text(dom);
   // The page's own load handler counted the images the browser decoded.
-  std::smatch m;
-  ASSERT_TRUE(
-      std::regex_search(after_load, m, std::regex(R"re(data-images-loaded="(\d+)/(\d+)")re")))
-      << after_load.substr(0, 400);
-  EXPECT_EQ(m[1].str(), m[2].str()) << "images that failed to load";
-  EXPECT_GE(std::stoi(m[2].str()), 7) << "beta: new, ref, diff, FLIP; alpha: new, ref, diff, FLIP";
+  const std::string key = "data-images-loaded=\"";
+  const size_t at = after_load.find(key);
+  ASSERT_NE(at, std::string::npos) << after_load.substr(0, 400);
+  const size_t slash = after_load.find('/', at);
+  const int loaded = std::atoi(after_load.c_str() + at + key.size());
+  const int total = std::atoi(after_load.c_str() + slash + 1);
+  EXPECT_EQ(loaded, total) << "images that failed to load";
+  EXPECT_GE(total, 7) << "beta: new, ref, diff, FLIP; alpha: new, ref, diff, FLIP";
   const size_t first_row = after_load.find("<tr class=");
   ASSERT_NE(first_row, std::string::npos);
   EXPECT_EQ(after_load.compare(first_row, 33, "<tr class=\"failed\" id=\"case-beta\""), 0);

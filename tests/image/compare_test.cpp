@@ -12,9 +12,9 @@
 #include <sys/wait.h>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 namespace whitted {
 namespace {
@@ -42,11 +42,13 @@ IdiffRun run_idiff(const std::string& args) {
   return r;
 }
 
+/// The number after "LABEL ... =" in idiff's output (NaN when absent).
 double number_after(const std::string& text, const std::string& label) {
-  const std::regex re(label + R"( += ([-+0-9.eEinf]+))");
-  std::smatch m;
-  if (!std::regex_search(text, m, re)) return std::nan("");
-  return std::stod(m[1].str());
+  const size_t at = text.find(label);
+  if (at == std::string::npos) return std::nan("");
+  const size_t eq = text.find('=', at);
+  if (eq == std::string::npos) return std::nan("");
+  return std::strtod(text.c_str() + eq + 1, nullptr);
 }
 
 /// A 40x30 RGB image: a smooth gradient, plus `delta(x, y, c)`.
