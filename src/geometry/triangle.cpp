@@ -19,7 +19,7 @@ double edge_function(Vec3 a, Vec3 b) {
 /// functions and t from the same float inputs), when it is certainly positive:
 /// pbrt-v4's error bound on t, evaluated for double rounding.
 [[gnu::cold, gnu::noinline]] bool t_in_double(const PreparedRay& pr, Vec3 p0, Vec3 p1, Vec3 p2,
-                                            double& t_out) {
+                                              double& t_out) {
   const Ray& r = pr.ray;
   const int kx = pr.kx, ky = pr.ky, kz = pr.kz;
   const double sz = 1.0 / double(r.dir[kz]);
