@@ -72,13 +72,13 @@ std::string read_text(const std::string& path) {
 
 /// The last lines of a log, enough to say why a render failed.
 std::string tail(const std::string& text, size_t lines = 6) {
-  size_t pos = text.size(), n = 0;
-  while (pos > 0 && n <= lines) {
-    pos = text.rfind('\n', pos - 1);
-    if (pos == std::string::npos) return text;
-    ++n;
-  }
-  return text.substr(pos + 1);
+  std::vector<std::string> all;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) all.push_back(line);
+  std::string out;
+  for (size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i)
+    out += all[i] + "\n";
+  return out;
 }
 
 struct Job {

@@ -125,6 +125,20 @@ TEST_F(RegressSuite, BrokenSceneIsNoOutputWithItsError) {
       << "the render's error is in the report";
 }
 
+TEST_F(RegressSuite, ARendererKilledByASignalIsACrash) {
+  // A stand-in renderer that dies the way a segfaulting render would.
+  const std::string crasher = dir.file("crasher.sh");
+  std::ofstream(crasher) << "#!/bin/sh\nkill -SEGV $$\n";
+  fs::permissions(crasher, fs::perms::owner_all);
+  testing::internal::CaptureStdout();
+  const test::AppRun r = test::run_whitted(
+      {"regress", suite, "--output-dir", out, "--filter", "alpha", "--renderer", crasher});
+  const std::string printed = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(printed.find("alpha (CRASH)"), std::string::npos) << printed << r.err;
+  EXPECT_NE(printed.find("killed by signal"), std::string::npos) << printed;
+}
+
 TEST_F(RegressSuite, MissingReferenceFailsUntilUpdated) {
   write("delta.json", scene_json("[0.5, 0.5, 0.5]"));
   const RegressRun r = regress({suite, "--output-dir", out});
