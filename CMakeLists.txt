@@ -13,10 +13,18 @@ set(WHITTED_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address;undefin
 include(cmake/dependencies.cmake)
 include(cmake/warnings.cmake)
 
-# The numerics rely on edge functions being exact negations of each other on
-# shared edges (NUMERICS.md H2), which FMA contraction breaks.
+# The numerics must not depend on how the compiler rounds: the default build
+# keeps every product rounded (no FMA contraction), and WHITTED_NATIVE builds
+# for this CPU with contraction on, so the stress suite can show both give the
+# same guarantees (NUMERICS.md 0: "tests run in two builds"). The watertight
+# edge functions are products of floats formed in double, exact either way.
+option(WHITTED_NATIVE "Build for this CPU (-march=native) with FMA contraction on" OFF)
 add_library(whitted_fp INTERFACE)
-target_compile_options(whitted_fp INTERFACE -ffp-contract=off)
+if(WHITTED_NATIVE)
+  target_compile_options(whitted_fp INTERFACE -march=native -ffp-contract=fast)
+else()
+  target_compile_options(whitted_fp INTERFACE -ffp-contract=off)
+endif()
 
 execute_process(
   COMMAND git rev-parse --short HEAD

@@ -21,9 +21,11 @@ add_library(whitted_core STATIC
   app/regress_command.cpp
   app/render_command.cpp
   app/stats_json.cpp
+  app/stress_command.cpp
   core/atomic_file.cpp
   geometry/quadric.cpp
   geometry/sphere.cpp
+  geometry/textbook.cpp
   geometry/triangle.cpp
   image/flip.cpp
   image/compare.cpp
@@ -40,6 +42,18 @@ add_library(whitted_core STATIC
   render/renderer.cpp
   render/texture_sampler.cpp
   render/whitted_integrator.cpp
+  stress/stress.cpp
+  stress/stress_registry.cpp
+  stress/stress_util.cpp
+  stress/n01_reintersect.cpp
+  stress/n03_acne.cpp
+  stress/n04_leaks.cpp
+  stress/n06_sphere.cpp
+  stress/n07_quadric.cpp
+  stress/n08_optics_slab.cpp
+  stress/n09_media.cpp
+  stress/n13_far_origin.cpp
+  stress/n15_scale.cpp
   scene/builder.cpp
   scene/geometry.cpp
   scene/scene.cpp

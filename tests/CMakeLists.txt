@@ -29,6 +29,7 @@ add_executable(whitted_tests
   scene/nff_loader_test.cpp
   scene/obj_loader_test.cpp
   scene/ply_loader_test.cpp
+  stress/stress_test.cpp
   test_util.cpp
 )
 target_include_directories(whitted_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -147,6 +147,10 @@ bool Grid::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
       t_next[a] = kInfinity;
       t_delta[a] = kInfinity;
     }
+    // An origin exactly on the next wall with a denormal direction component
+    // (1/d = inf) gives 0 x inf: the ray is on that wall already, so it crosses
+    // it now (NUMERICS.md N18); a NaN here would derail the axis choice below.
+    if (std::isnan(t_next[a])) t_next[a] = 0.f;
   }
   // A tiny mailbox: primitives spanning several cells are tested once per ray
   // while they are recent (the answer would be the same; this only saves work).

@@ -7,6 +7,8 @@
 #include "accel/traversal_stats.h"
 #include "scene/geometry.h"
 
+#include <vector>
+
 #include <span>
 
 namespace whitted {
@@ -38,6 +40,7 @@ class ListAccel {
 
  private:
   const Geometry* geometry_ = nullptr;
+  std::vector<uint32_t> ids_;  ///< the primitives with a finite, non-empty box
   uint32_t count_ = 0;
   AccelStats stats_;
 };

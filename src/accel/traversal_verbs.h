@@ -15,17 +15,21 @@ class TraversalVerbs {
  public:
   /// Closest hit in [ray.tmin, hit.t]; `hit.t` starts at ray.tmax.
   bool intersect(const Ray& ray, Hit& hit) const {
+    if (!is_traceable(ray)) return false;
     return self().template traverse<false, false>(ray, hit, nullptr);
   }
   /// Any hit in (ray.tmin, ray.tmax): stops at the first one (shadow rays).
   bool occluded(const Ray& ray) const {
+    if (!is_traceable(ray)) return false;
     Hit h{ray.tmax};
     return self().template traverse<true, false>(ray, h, nullptr);
   }
   bool intersect(const Ray& ray, Hit& hit, TraversalStats& stats) const {
+    if (!is_traceable(ray)) return false;
     return self().template traverse<false, true>(ray, hit, &stats);
   }
   bool occluded(const Ray& ray, TraversalStats& stats) const {
+    if (!is_traceable(ray)) return false;
     Hit h{ray.tmax};
     return self().template traverse<true, true>(ray, h, &stats);
   }

@@ -3,6 +3,7 @@
 #include "app/diff_command.h"
 #include "app/info_command.h"
 #include "app/regress_command.h"
+#include "app/stress_command.h"
 
 #include "app/lab_commands.h"
 #include "app/render_command.h"
@@ -41,6 +42,8 @@ int run_app(int argc, const char* const* argv) {
   CLI::App* diff_cmd = add_diff_command(app, diff_args);
   RegressArgs regress_args;
   CLI::App* regress_cmd = add_regress_command(app, regress_args);
+  StressArgs stress_args;
+  CLI::App* stress_cmd = add_stress_command(app, stress_args);
 
   try {
     app.parse(argc, argv);
@@ -63,6 +66,7 @@ int run_app(int argc, const char* const* argv) {
     if (info_cmd->parsed()) return run_info(info_args);
     if (diff_cmd->parsed()) return run_diff(diff_args);
     if (regress_cmd->parsed()) return run_regress(regress_args);
+    if (stress_cmd->parsed()) return run_stress(stress_args);
   } catch (const InputError& e) {
     std::fprintf(stderr, "whitted: %s\n", e.what());
     return kExitBadInput;

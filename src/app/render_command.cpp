@@ -62,6 +62,11 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   cmd->add_option("--stats", a.stats_path, "Write render statistics as JSON to this file");
   cmd->add_flag("--spd-sampling", a.spd_sampling,
                 "Trace the SPD's (w+1) x (h+1) pixel-corner rays and average four per pixel");
+  cmd->add_option("--numerics", a.numerics,
+                  "Intersection and spawn arithmetic: robust (default), rtg6 (integer-ulp "
+                  "offsets) or textbook (Moller-Trumbore, naive sphere, fixed 1e-4 epsilon)")
+      ->check(CLI::IsMember({"robust", "rtg6", "textbook"}))
+      ->default_val(a.numerics);
   cmd->add_flag("-q,--quiet", a.quiet, "No progress bar and no summary line");
   return cmd;
 }
@@ -106,6 +111,7 @@ int run_render(const RenderArgs& a) {
                      std::to_string(scene.image.height) + " pixels exceeds the limit of " +
                      std::to_string(kMaxImagePixels));
   if (a.spp > 0) scene.settings.spp = a.spp;
+  scene.geometry.numerics = parse_numerics(a.numerics).value_or(Numerics::kRobust);
   if (a.spd_sampling) scene.settings.spd_ray_tree = true;
   if (a.max_depth >= 0) scene.settings.max_depth = a.max_depth;
   if (a.min_contribution >= 0)

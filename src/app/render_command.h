@@ -25,6 +25,7 @@ struct RenderArgs {
   uint64_t seed = 0;
   bool quiet = false;
   bool spd_sampling = false;
+  std::string numerics = "robust";  ///< robust | rtg6 | textbook (NUMERICS.md baselines)
   std::string command_line;
 };
 

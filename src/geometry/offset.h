@@ -5,6 +5,9 @@
 
 #include "core/math.h"
 
+#include <bit>
+#include <cstdint>
+
 namespace whitted {
 
 /// Origin for a ray leaving point p (error bound `err`, geometric normal n)
@@ -19,6 +22,23 @@ inline Vec3 offset_ray_origin(Vec3 p, Vec3 err, Vec3 n, Vec3 w) {
       po[i] = next_float_up(po[i]);
     else if (offset[i] < 0.f)
       po[i] = next_float_down(po[i]);
+  }
+  return po;
+}
+
+/// Wachter and Binder (Ray Tracing Gems ch. 6): the origin moves 256 ulps per
+/// unit of normal in the float's integer representation, or by 1/65536 absolute
+/// where |p| < 1/32 (ulps get too small there). No error tracking, but not scale
+/// invariant: the absolute branch is the one NUMERICS.md N15 measures.
+inline Vec3 offset_ray_origin_rtg6(Vec3 p, Vec3 n, Vec3 w) {
+  constexpr float kOrigin = 1.f / 32.f, kFloatScale = 1.f / 65536.f, kIntScale = 256.f;
+  if (glm::dot(w, n) < 0.f) n = -n;
+  Vec3 po;
+  for (int i = 0; i < 3; ++i) {
+    const int32_t of = static_cast<int32_t>(kIntScale * n[i]);
+    const int32_t bits = std::bit_cast<int32_t>(p[i]);
+    const float moved = std::bit_cast<float>(bits + (p[i] < 0.f ? -of : of));
+    po[i] = std::fabs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : moved;
   }
   return po;
 }

@@ -1,5 +1,7 @@
 #include "geometry/quadric.h"
 
+#include "geometry/textbook.h"
+
 #include <algorithm>
 
 namespace whitted {
@@ -74,7 +76,8 @@ int solve_quadratic(double a, double b, double c, double degenerate_a, double ro
   return 2;
 }
 
-bool intersect_quadric(const Ray& ray, const Quadric& q, float tmin, float tmax, float& t) {
+bool intersect_quadric(const Ray& ray, const Quadric& q, float tmin, float tmax, float& t,
+                       bool textbook) {
   auto [o, d] = to_local(q, ray);
   const auto& k = q.coef;
   double a = k[0] * d.x * d.x + k[1] * d.y * d.y + k[2] * d.z * d.z + k[3] * d.x * d.y +
@@ -90,7 +93,9 @@ bool intersect_quadric(const Ray& ray, const Quadric& q, float tmin, float tmax,
                   std::fabs(k[4]) + std::fabs(k[5])) *
                  glm::dot(d, d);
   double roots[2];
-  int n = solve_quadratic(a, b, c, 8 * std::numeric_limits<double>::epsilon() * scale, roots);
+  int n = textbook
+              ? solve_quadratic_naive(a, b, c, roots)
+              : solve_quadratic(a, b, c, 8 * std::numeric_limits<double>::epsilon() * scale, roots);
   for (int i = 0; i < n; ++i) {
     float ti = static_cast<float>(roots[i]);
     if (!(ti > tmin && ti < tmax)) continue;

@@ -36,8 +36,10 @@ Aabb quadric_bounds(const Quadric& q, const DMat4& local_to_world);
 /// root -c/b, or none when b is 0 too (never a NaN or infinite root).
 int solve_quadratic(double a, double b, double c, double degenerate_a, double roots[2]);
 
-/// Closest hit in (tmin, tmax) that lies inside the clip region.
-bool intersect_quadric(const Ray& ray, const Quadric& q, float tmin, float tmax, float& t);
+/// Closest hit in (tmin, tmax) that lies inside the clip region. `textbook`
+/// solves with the plain quadratic formula (the stress suite's baseline).
+bool intersect_quadric(const Ray& ray, const Quadric& q, float tmin, float tmax, float& t,
+                       bool textbook = false);
 
 /// Bound on the rounding error of the point o + t d (t itself is computed in
 /// double on the float ray, so this dominates for quadrics and planes).

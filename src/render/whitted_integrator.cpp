@@ -102,7 +102,7 @@ template <bool kCount>
 Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist,
                                                TraceContext& ctx) const {
   ctx.counters.count(RayKind::kShadow);
-  Ray r{origin, dir, 0.f, dist};
+  Ray r{origin, dir, spawn_tmin(), dist};
   if (!scene_.settings.transmissive_shadows) return occluded(r, ctx) ? Color(0.f) : Color(1.f);
   // Walk through transmissive occluders, attenuating by each one's kt.
   Color T(1.f);
@@ -114,9 +114,9 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
     if (!m.is_transmissive()) return Color(0.f);
     T *= m.transmissive;
     if (max_component(T) <= 0.f) return Color(0.f);
-    Vec3 o = offset_ray_origin(s.p, s.p_error, s.n_outward, dir);
+    Vec3 o = spawn_origin(s, s.n_outward, dir);
     float travelled = glm::length(o - r.org);
-    r = Ray{o, dir, 0.f, r.tmax - travelled};
+    r = Ray{o, dir, spawn_tmin(), r.tmax - travelled};
     if (!(r.tmax > 0.f)) return T;
   }
   return Color(0.f);
@@ -131,7 +131,7 @@ void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int d
   if (max_component(w) < scene_.settings.min_contribution) return;
   ctx.counters.count(kind);
   ctx.counters.reached(depth + 1);
-  out += k * trace(Ray{origin, dir, 0.f, kInfinity}, depth + 1, w, travelled, media, ctx);
+  out += k * trace(Ray{origin, dir, spawn_tmin(), kInfinity}, depth + 1, w, travelled, media, ctx);
 }
 
 template <bool kCount>
@@ -163,7 +163,7 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       const float ndl = glm::dot(ns, l);
       if (ndl <= 0.f || glm::dot(n, l) <= 0.f)
         continue;  // no light, and no shadow ray, from behind
-      Vec3 o = offset_ray_origin(s.p, s.p_error, n, l);
+      Vec3 o = spawn_origin(s, n, l);
       float shadow_dist =
           light.type == LightType::kDirectional ? kInfinity : glm::length(light.position - o);
       Color T = transmittance(o, l, shadow_dist, ctx);
@@ -192,7 +192,7 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       kt *= 1.f - F;
     }
     if (max_component(kt) > 0.f) {
-      Vec3 o = offset_ray_origin(s.p, s.p_error, n, t);
+      Vec3 o = spawn_origin(s, n, t);
       spawn(o, t, RayKind::kRefraction, depth, kt, weight, next_travelled, media, ctx, c);
     }
   } else if (plan_.refraction && m.is_transmissive()) {
@@ -220,14 +220,14 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       kt *= 1.f - F;
     }
     if (max_component(kt) > 0.f) {
-      Vec3 o = offset_ray_origin(s.p, s.p_error, n, *t);
+      Vec3 o = spawn_origin(s, n, *t);
       spawn(o, *t, RayKind::kRefraction, depth, kt, weight, next_travelled, next, ctx, c);
     }
   }
   if (max_component(kr) > 0.f || (scene_.settings.spd_ray_tree && m.is_transmissive())) {
     Vec3 r = reflect(wo, ns);
     if (glm::dot(r, n) <= 0.f) r = reflect(wo, n);  // a shading normal must not send it inside
-    Vec3 o = offset_ray_origin(s.p, s.p_error, n, r);
+    Vec3 o = spawn_origin(s, n, r);
     spawn(o, r, RayKind::kReflection, depth, kr, weight, next_travelled, media, ctx, c);
   }
   return c;

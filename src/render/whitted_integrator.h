@@ -5,6 +5,7 @@
 // a depth limit and a contribution cutoff.
 
 #include "accel/accelerator.h"
+#include "geometry/offset.h"
 #include "render/medium_stack.h"
 #include "render/plan.h"
 #include "render/ray_counters.h"
@@ -57,6 +58,23 @@ class WhittedIntegrator {
                    float travelled) const;
   /// Fraction of the light that reaches `origin` along `dir` within `dist`.
   Color transmittance(Vec3 origin, Vec3 dir, float dist, TraceContext& ctx) const;
+  /// Where a ray leaving surface point s in direction w starts, and the tmin it
+  /// carries: error-bound offsets (robust), RTG6 ulp offsets, or the textbook's
+  /// unmoved point with a fixed epsilon (Geometry::numerics selects).
+  Vec3 spawn_origin(const SurfaceInfo& s, Vec3 n, Vec3 w) const {
+    switch (intersector_.geometry().numerics) {
+      case Numerics::kRobust:
+        break;
+      case Numerics::kRtg6:
+        return offset_ray_origin_rtg6(s.p, n, w);
+      case Numerics::kTextbook:
+        return s.p;
+    }
+    return offset_ray_origin(s.p, s.p_error, n, w);
+  }
+  float spawn_tmin() const {
+    return intersector_.geometry().numerics == Numerics::kTextbook ? kTextbookEpsilon : 0.f;
+  }
   void spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight, float travelled,
              const MediumStack& media, TraceContext& ctx, Color& out) const;
 

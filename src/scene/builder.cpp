@@ -124,7 +124,7 @@ LightSpec SceneBuilder::default_light() const {
 Scene SceneBuilder::finish() {
   Geometry& g = scene_.geometry;
   const CameraSpec cam = camera_ ? *camera_ : default_camera();
-  const DVec3 origin = cam.eye;
+  const DVec3 origin = floating_origin_ ? cam.eye : DVec3(0.0);
   scene_.origin = origin;
 
   DVec3 forward = cam.look_at - cam.eye;

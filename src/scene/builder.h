@@ -52,6 +52,9 @@ class SceneBuilder {
   void add_light(const LightSpec& l) { lights_.push_back(l); }
 
   void set_camera(const CameraSpec& c) { camera_ = c; }
+  /// Off: no rebase, world coordinates go to float as they are (for measuring
+  /// what the floating origin buys, NUMERICS.md N14).
+  void set_floating_origin(bool on) { floating_origin_ = on; }
   bool has_camera() const { return camera_.has_value(); }
   bool has_lights() const { return !lights_.empty(); }
   Scene& scene() { return scene_; }
@@ -71,6 +74,7 @@ class SceneBuilder {
  private:
   Scene scene_;
   std::optional<CameraSpec> camera_;
+  bool floating_origin_ = true;
   std::vector<LightSpec> lights_;
   // Double-precision staging, rebased in finish().
   std::vector<DVec3> positions_, normals_;

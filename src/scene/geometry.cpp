@@ -2,6 +2,7 @@
 
 #include "geometry/plane.h"
 #include "geometry/sphere.h"
+#include "geometry/textbook.h"
 #include "geometry/triangle.h"
 
 namespace whitted {
@@ -19,9 +20,18 @@ void Geometry::bounds(std::vector<Aabb>& boxes, std::vector<Vec3>& centres) cons
   centres.resize(bounded_count());
   for (uint32_t i = 0; i < triangle_count(); ++i) {
     const glm::uvec3 v = tri_indices[i];
-    Aabb b = Aabb::of_point(positions[v.x]);
-    b.extend(positions[v.y]);
-    b.extend(positions[v.z]);
+    const Vec3 p0 = positions[v.x], p1 = positions[v.y], p2 = positions[v.z];
+    Aabb b = Aabb::of_point(p0);
+    b.extend(p1);
+    b.extend(p2);
+    // Triangles no test can ever hit stay out of every structure (NUMERICS.md
+    // H9): zero area (exactly, in double: float products are exact there) and,
+    // as Embree does, coordinates beyond 1.844e18, whose squares overflow float.
+    // NaN and Inf boxes are not finite and builders drop them already.
+    const DVec3 e1 = DVec3(p1) - DVec3(p0), e2 = DVec3(p2) - DVec3(p0);
+    if (glm::cross(e1, e2) == DVec3(0.0) ||
+        max_component(glm::max(abs(b.lo), abs(b.hi))) > kMaxCoordinate)
+      b = Aabb{};
     boxes[i] = b;
   }
   for (uint32_t i = 0; i < sphere_radius.size(); ++i) {
@@ -41,18 +51,28 @@ bool Geometry::intersect(uint32_t prim, const PreparedRay& pr, Hit& hit) const {
     return intersect_triangle_at(prim, positions[v.x], positions[v.y], positions[v.z], pr, hit);
   }
   float t;
+  const bool textbook = numerics == Numerics::kTextbook;
   if (prim < quadric_begin()) {
     uint32_t i = prim - sphere_begin();
-    if (!intersect_sphere(ray, sphere_centre[i], sphere_radius[i], ray.tmin, next_float_up(hit.t),
-                          t))
+    const auto test = textbook ? intersect_sphere_naive : intersect_sphere;
+    if (!test(ray, sphere_centre[i], sphere_radius[i], ray.tmin, next_float_up(hit.t), t))
       return false;
   } else {
-    if (!intersect_quadric(ray, quadrics[prim - quadric_begin()], ray.tmin, next_float_up(hit.t),
-                           t))
+    if (!intersect_quadric(ray, quadrics[prim - quadric_begin()], ray.tmin, next_float_up(hit.t), t,
+                           textbook))
       return false;
   }
   if (!hit.is_closer(t, prim)) return false;
   hit = {t, prim, 0.f, 0.f};
+  return true;
+}
+
+bool Geometry::intersect_triangle_textbook(uint32_t prim, Vec3 p0, Vec3 p1, Vec3 p2, const Ray& ray,
+                                           Hit& hit) const {
+  TriangleHit th;
+  if (!intersect_triangle_mt(ray, p0, p1, p2, ray.tmin, next_float_up(hit.t), th)) return false;
+  if (!hit.is_closer(th.t, prim)) return false;
+  hit = {th.t, prim, th.b1, th.b2};
   return true;
 }
 
@@ -67,7 +87,8 @@ bool Geometry::intersect_unbounded(const Ray& ray, Hit& hit) const {
     }
   }
   for (uint32_t i = 0; i < open_quadrics.size(); ++i) {
-    if (intersect_quadric(ray, open_quadrics[i], ray.tmin, next_float_up(hit.t), t) &&
+    if (intersect_quadric(ray, open_quadrics[i], ray.tmin, next_float_up(hit.t), t,
+                          numerics == Numerics::kTextbook) &&
         hit.is_closer(t, open_quadric_begin() + i)) {
       hit = {t, open_quadric_begin() + i, 0.f, 0.f};
       found = true;
@@ -103,8 +124,14 @@ SurfaceInfo Geometry::surface(const Ray& ray, const Hit& hit) const {
       TriangleHit th{hit.t, b0, hit.b1, hit.b2};
       s.p = b0 * p0 + hit.b1 * p1 + hit.b2 * p2;
       s.p_error = triangle_point_error(th, p0, p1, p2);
-      Vec3 n = glm::cross(p1 - p0, p2 - p0);
-      s.n_outward = glm::normalize(n);
+      // Normalised in double: the float squared length of a cross product goes
+      // as size^4, so it under- or overflows for triangles at 2^-40 or 2^40
+      // scale (NUMERICS.md N15).
+      // The cross product in double from the float vertices: a needle whose
+      // float cross product rounds to zero still has a direction.
+      const DVec3 n = glm::cross(DVec3(p1) - DVec3(p0), DVec3(p2) - DVec3(p0));
+      const double len = glm::length(n);
+      s.n_outward = len > 0 ? Vec3(n / len) : -glm::normalize(ray.dir);
       s.n_shading = s.n_outward;
       if (!vertex_normals.empty()) {
         Vec3 ns =
@@ -124,9 +151,7 @@ SurfaceInfo Geometry::surface(const Ray& ray, const Hit& hit) const {
       SpherePoint sp = sphere_point(ray, hit.t, sphere_centre[i], sphere_radius[i]);
       s.p = sp.p;
       s.p_error = sp.error;
-      Vec3 radial = sp.p - sphere_centre[i];
-      float len = glm::length(radial);
-      s.n_outward = len > 0.f ? radial / len : -ray.dir;
+      s.n_outward = sp.normal;
       s.n_shading = s.n_outward;
       s.material = sphere_material[i];
       s.object = sphere_object[i];

@@ -7,6 +7,7 @@
 #include "core/math.h"
 #include "core/prepared_ray.h"
 #include "geometry/hit.h"
+#include "geometry/numerics.h"
 #include "geometry/quadric.h"
 #include "geometry/triangle.h"
 
@@ -31,6 +32,9 @@ struct TexCoord {
   float uv_per_length = 0.f;  ///< how fast uv changes per unit of surface length (for filtering)
 };
 
+/// Embree's limit: primitives with a coordinate beyond it are never built in.
+inline constexpr float kMaxCoordinate = 1.844e18f;
+
 enum class PrimKind : uint8_t { kTriangle, kSphere, kQuadric, kPlane, kUnboundedQuadric };
 
 class Geometry {
@@ -54,6 +58,10 @@ class Geometry {
   std::vector<uint32_t> plane_material, plane_object;
   std::vector<Quadric> open_quadrics;
   std::vector<uint32_t> open_quadric_material, open_quadric_object;
+
+  /// The arithmetic of every primitive test (textbook only for the stress suite
+  /// and `--numerics textbook` measurements).
+  Numerics numerics = Numerics::kRobust;
 
   uint32_t triangle_count() const { return static_cast<uint32_t>(tri_indices.size()); }
   uint32_t sphere_begin() const { return triangle_count(); }
@@ -87,6 +95,8 @@ class Geometry {
   /// structure's leaf-order copy): the same arithmetic, so the same answer.
   bool intersect_triangle_at(uint32_t prim, Vec3 p0, Vec3 p1, Vec3 p2, const PreparedRay& ray,
                              Hit& hit) const {
+    if (numerics == Numerics::kTextbook) [[unlikely]]
+      return intersect_triangle_textbook(prim, p0, p1, p2, ray.ray, hit);
     TriangleHit th;
     // The tie rule needs hits at t == hit.t too, so test against the next float up.
     if (!intersect_triangle(ray, p0, p1, p2, next_float_up(hit.t), th)) return false;
@@ -105,6 +115,10 @@ class Geometry {
   /// centre, planes project onto a tangent frame in world units.
   TexCoord texcoord(const Hit& hit, const SurfaceInfo& s) const;
   uint32_t material_of(uint32_t prim) const;
+
+ private:
+  bool intersect_triangle_textbook(uint32_t prim, Vec3 p0, Vec3 p1, Vec3 p2, const Ray& ray,
+                                   Hit& hit) const;
 };
 
 }  // namespace whitted

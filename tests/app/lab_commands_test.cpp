@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <set>
 
 namespace whitted {
 namespace {
@@ -55,6 +56,30 @@ TEST(CheckCommand, BadInputIsExitTwo) {
       test::run_whitted({"check", test::source_path("scenes/cornell.json"), "--accel", "octopus"})
           .exit_code,
       kExitBadInput);
+}
+
+TEST(StressCommand, RunsTheChosenTestsAndWritesEveryRow) {
+  test::TempDir dir;
+  const std::string json = dir.file("stress.json");
+  const std::string images = dir.file("images");
+  test::AppRun run = test::run_whitted({"stress", "N11", "N3", "--json", json, "--images", images});
+  EXPECT_EQ(run.exit_code, kExitOk) << run.err;
+  const nlohmann::json j = read_json(json);
+  ASSERT_EQ(j["tests"].size(), 2u);
+  EXPECT_EQ(j["tests"][0]["id"], "N3");  // suite order, not command-line order
+  std::set<std::string> ids;
+  bool textbook_failed = false;
+  for (const auto& r : j["rows"]) {
+    ids.insert(r["test"].get<std::string>());
+    if (r["required"].get<bool>()) EXPECT_TRUE(r["pass"].get<bool>()) << r.dump();
+    if (r["variant"] == "textbook" && !r["pass"].get<bool>()) textbook_failed = true;
+  }
+  EXPECT_EQ(ids, (std::set<std::string>{"N3", "N11"}));
+  EXPECT_TRUE(textbook_failed);
+  // N3 writes its reference picture (O = 0) for every variant, acne marked.
+  EXPECT_TRUE(fs::exists(fs::path(images) / "N3-acne-robust-S_1_O_0.png"));
+  EXPECT_EQ(test::run_whitted({"stress", "N19"}).exit_code, kExitBadInput);
+  EXPECT_EQ(test::run_whitted({"stress", "--size", "huge"}).exit_code, kExitBadInput);
 }
 
 TEST(BenchCommand, ReportsEveryStructureWithEqualHitCounts) {

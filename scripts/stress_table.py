@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""Rewrites the results table of docs/numerics.md (between its BEGIN/END
+markers) from `whitted stress --json` files: the default build's value, the
+native (-march=native, FMA on) build's value, the threshold and the verdict."""
+import json
+import sys
+
+BEGIN = "<!-- BEGIN stress table (scripts/stress.sh) -->"
+END = "<!-- END stress table -->"
+
+
+def number(v):
+    if float(v).is_integer() and abs(v) < 1e15:
+        return str(int(v))
+    return f"{v:.3g}"
+
+
+def main():
+    doc_path, default_json, native_json = sys.argv[1:4]
+    default = json.load(open(default_json))
+    native = json.load(open(native_json))
+    native_rows = {(r["test"], r["variant"], r["structure"], r["metric"]): r for r in native["rows"]}
+    lines = [
+        f"Size `{default['size']}`; {default['software']}. "
+        "`fail*` marks a baseline row over its threshold (reported, not required); "
+        "`FAIL` would be a robust-path row.",
+        "",
+        "| test | variant | structure | metric | default build | native build | threshold | result | detail |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in default["rows"]:
+        key = (r["test"], r["variant"], r["structure"], r["metric"])
+        n = native_rows.get(key)
+        both_pass = r["pass"] and (n is None or n["pass"])
+        verdict = "PASS" if both_pass else ("FAIL" if r["required"] else "fail*")
+        lines.append(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
+                r["test"], r["variant"], r["structure"], r["metric"], number(r["measured"]),
+                number(n["measured"]) if n else "-", number(r["threshold"]), verdict,
+                r["detail"].replace("|", "/")))
+    seconds = {t["id"]: t["seconds"] for t in default["tests"]}
+    lines += ["", "Seconds per test (default build): " +
+              ", ".join(f"{k} {v:.1f}" for k, v in seconds.items()) + "."]
+    doc = open(doc_path).read()
+    start, end = doc.index(BEGIN) + len(BEGIN), doc.index(END)
+    open(doc_path, "w").write(doc[:start] + "\n" + "\n".join(lines) + "\n" + doc[end:])
+
+
+if __name__ == "__main__":
+    main()
