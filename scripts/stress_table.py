@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Rewrites the results table of docs/numerics.md (between its BEGIN/END
 markers) from `whitted stress --json` files: the default build's value, the
-native (-march=native, FMA on) build's value, the threshold and the verdict."""
+native (-march=native, FMA on) build's value, the threshold and the verdict.
+usage: stress_table.py DOC DEFAULT.json[,MORE.json] NATIVE.json[,MORE.json]"""
 import json
 import sys
 
@@ -15,10 +16,26 @@ def number(v):
     return f"{v:.3g}"
 
 
+def load(paths):
+    """One or more JSON files (comma-separated) of the same build, merged in order."""
+    merged = None
+    for path in paths.split(","):
+        doc = json.load(open(path))
+        if merged is None:
+            merged = doc
+        else:
+            merged["tests"] += doc["tests"]
+            merged["rows"] += doc["rows"]
+    order = {f"N{i}": i for i in range(1, 19)}
+    merged["tests"].sort(key=lambda t: order.get(t["id"], 99))
+    merged["rows"].sort(key=lambda r: order.get(r["test"], 99))  # stable: keeps row order
+    return merged
+
+
 def main():
     doc_path, default_json, native_json = sys.argv[1:4]
-    default = json.load(open(default_json))
-    native = json.load(open(native_json))
+    default = load(default_json)
+    native = load(native_json)
     native_rows = {(r["test"], r["variant"], r["structure"], r["metric"]): r for r in native["rows"]}
     lines = [
         f"Size `{default['size']}`; {default['software']}. "

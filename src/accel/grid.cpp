@@ -129,8 +129,8 @@ bool Grid::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   const float t_enter = intersect_box(box_, pr, ray.tmin, hit.t * kSlack);
   if (t_enter == kInfinity) return false;
   const Vec3 p = ray.org + t_enter * ray.dir;
-  glm::ivec3 cell, step;
-  Vec3 t_next, t_delta;
+  glm::ivec3 cell(0), step(0);
+  Vec3 t_next(0.f), t_delta(0.f);
   for (int a = 0; a < 3; ++a) {
     cell[a] = std::clamp(static_cast<int>(std::floor((p[a] - box_.lo[a]) * inv_cell_size_[a])), 0,
                          res_[a] - 1);

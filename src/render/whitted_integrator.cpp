@@ -50,7 +50,12 @@ WhittedIntegrator<kCount>::WhittedIntegrator(const Scene& scene,
                                              const SceneIntersector& intersector,
                                              const RenderPlan& plan, const TextureSampler* textures,
                                              float pixel_spread)
-    : scene_(scene), intersector_(intersector), plan_(plan), textures_(textures) {
+    : scene_(scene),
+      intersector_(intersector),
+      plan_(plan),
+      textures_(textures),
+      numerics_(intersector.geometry().numerics),
+      spawn_tmin_(numerics_ == Numerics::kTextbook ? kTextbookEpsilon : 0.f) {
   if (scene.camera.type == CameraType::kPerspective)
     cone_angle_ = pixel_spread;
   else
@@ -204,7 +209,13 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       n2 = m.ior;
       next = media.entered(s.object, m.ior, s.material);
     } else {
-      n1 = media.ior_of(s.object, m.ior);
+      // Leaving an object the ray never entered, while inside others, is a
+      // false hit (Schmidt & Budge): the ray tunnelled in through a gap below
+      // the float resolution (a core 1e-6 inside its cavity, NUMERICS.md N9).
+      // It is no interface: n1 = n2, straight through. With an empty stack the
+      // camera may start inside the object, so its own index applies.
+      const float own = media.ior_of(s.object, -1.f);
+      n1 = own > 0.f ? own : (media.size() > 0 ? media.current_ior() : m.ior);
       next = media.left(s.object);
       n2 = next.current_ior();
     }

@@ -62,19 +62,11 @@ class WhittedIntegrator {
   /// carries: error-bound offsets (robust), RTG6 ulp offsets, or the textbook's
   /// unmoved point with a fixed epsilon (Geometry::numerics selects).
   Vec3 spawn_origin(const SurfaceInfo& s, Vec3 n, Vec3 w) const {
-    switch (intersector_.geometry().numerics) {
-      case Numerics::kRobust:
-        break;
-      case Numerics::kRtg6:
-        return offset_ray_origin_rtg6(s.p, n, w);
-      case Numerics::kTextbook:
-        return s.p;
-    }
-    return offset_ray_origin(s.p, s.p_error, n, w);
+    if (numerics_ == Numerics::kRobust) [[likely]]
+      return offset_ray_origin(s.p, s.p_error, n, w);
+    return numerics_ == Numerics::kRtg6 ? offset_ray_origin_rtg6(s.p, n, w) : s.p;
   }
-  float spawn_tmin() const {
-    return intersector_.geometry().numerics == Numerics::kTextbook ? kTextbookEpsilon : 0.f;
-  }
+  float spawn_tmin() const { return spawn_tmin_; }
   void spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight, float travelled,
              const MediumStack& media, TraceContext& ctx, Color& out) const;
 
@@ -84,6 +76,8 @@ class WhittedIntegrator {
   const TextureSampler* textures_;
   float cone_angle_ = 0.f;  ///< perspective: footprint grows by this per unit of path
   float cone_width_ = 0.f;  ///< orthographic: constant footprint
+  Numerics numerics_;       ///< the geometry's, read once
+  float spawn_tmin_;
 };
 
 }  // namespace whitted

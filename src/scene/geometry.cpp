@@ -124,14 +124,13 @@ SurfaceInfo Geometry::surface(const Ray& ray, const Hit& hit) const {
       TriangleHit th{hit.t, b0, hit.b1, hit.b2};
       s.p = b0 * p0 + hit.b1 * p1 + hit.b2 * p2;
       s.p_error = triangle_point_error(th, p0, p1, p2);
-      // Normalised in double: the float squared length of a cross product goes
-      // as size^4, so it under- or overflows for triangles at 2^-40 or 2^40
-      // scale (NUMERICS.md N15).
-      // The cross product in double from the float vertices: a needle whose
-      // float cross product rounds to zero still has a direction.
+      // In double: the float squared length of a cross product goes as size^4,
+      // so it under- or overflows for triangles at 2^-40 or 2^40 scale
+      // (NUMERICS.md N15), and a needle whose float cross product rounds to
+      // zero still has a direction.
       const DVec3 n = glm::cross(DVec3(p1) - DVec3(p0), DVec3(p2) - DVec3(p0));
-      const double len = glm::length(n);
-      s.n_outward = len > 0 ? Vec3(n / len) : -glm::normalize(ray.dir);
+      const double n_len = glm::length(n);
+      s.n_outward = n_len > 0 ? Vec3(n / n_len) : -glm::normalize(ray.dir);
       s.n_shading = s.n_outward;
       if (!vertex_normals.empty()) {
         Vec3 ns =

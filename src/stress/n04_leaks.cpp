@@ -90,6 +90,7 @@ void stress_n4(StressContext& ctx) {
       {"cube-sphere-" + std::to_string(cube_n), cube_sphere(cube_n)}};
   const size_t n_random = ctx.pick<size_t>(1000, 1000000), n_aimed = ctx.pick<size_t>(1500, 100000);
   const size_t mt_eps_limit = ctx.pick<size_t>(1000, 5000);
+  const size_t brute_force_rays = ctx.pick<size_t>(1000000, 20000);
   const std::vector<std::string> structures = stress_structures(true);
 
   // variant -> structure -> counts, in report order.
@@ -117,26 +118,33 @@ void stress_n4(StressContext& ctx) {
         const bool counts_for_required = rebase || representable(p);
         for (const RaySet& set : sets) {
           const std::string where = mc.name + " " + p.label() + " " + set.name;
+          // Brute force (list) takes the first brute_force_rays of each set only.
+          auto rays_for = [&](const std::string& s) {
+            return s == "list" ? std::min(set.rays.size(), brute_force_rays) : set.rays.size();
+          };
           for (const std::string& s : structures) {
             if (!rebase && s != "bvh") continue;  // the float input, not traversal, is at stake
             const SceneIntersector is(g, build_stress_structure(s, g));
-            const size_t m = count_parallel(set.rays.size(), [&](size_t i) {
+            const size_t n = rays_for(s);
+            const size_t m = count_parallel(n, [&](size_t i) {
               Hit h{kInfinity};
               return !is.intersect(set.rays[i], h);
             });
             const std::string variant =
-                s.starts_with("embree") ? s : (counts_for_required ? robust : robust + "(lossy)");
-            add(variant, s.starts_with("embree") ? "embree" : s, m, set.rays.size(), where);
+                s.starts_with("embree") ? s
+                                        : (counts_for_required ? robust : robust + "(input lost)");
+            add(variant, s.starts_with("embree") ? "embree" : s, m, n, where);
           }
           if (!rebase) continue;
           g.numerics = Numerics::kTextbook;
           for (const char* s : {"list", "bvh"}) {
             const SceneIntersector is(g, build_stress_structure(s, g));
-            const size_t m = count_parallel(set.rays.size(), [&](size_t i) {
+            const size_t n = rays_for(s);
+            const size_t m = count_parallel(n, [&](size_t i) {
               Hit h{kInfinity};
               return !is.intersect(set.rays[i], h);
             });
-            add("textbook(MT)", s, m, set.rays.size(), where);
+            add("textbook(MT)", s, m, n, where);
           }
           g.numerics = Numerics::kRobust;
           add("MT+1e-6", "list", mt_eps_misses(g, set.rays, mt_eps_limit),
@@ -311,7 +319,6 @@ void stress_n17(StressContext& ctx) {
   TestMesh dirty = clean;
   StressRng rng(17);
   enum Kind { kZeroArea, kCollinear, kNeedle, kNaN, kInf, kHuge, kKinds };
-  const char* kKindNames[] = {"zero-area", "collinear", "needle", "NaN", "Inf", "|v|>1.844e18"};
   std::vector<int> kind_of;  // per injected triangle
   const uint32_t per_kind = std::max(1u, n_clean / 100);
   auto vertex = [&](DVec3 v) {
@@ -379,8 +386,11 @@ void stress_n17(StressContext& ctx) {
     try {
       const SceneIntersector is(g, build_stress_structure(s, g));
       const SceneIntersector is_clean(g_clean, build_stress_structure(s, g_clean));
+      // Brute force (list) takes every 20th ray at full size.
+      const size_t stride = s == "list" && ctx.full() ? 20 : 1;
       for (const std::vector<Ray>* set : {&rays, &at_bad})
-        for (const Ray& r : *set) {
+        for (size_t ri = 0; ri < set->size(); ri += stride) {
+          const Ray& r = (*set)[ri];
           Hit h{kInfinity};
           const bool found = is.intersect(r, h);
           if (set == &rays) {

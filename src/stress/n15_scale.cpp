@@ -153,7 +153,10 @@ void stress_n15(StressContext& ctx) {
       for (size_t i = 0; i < film.rgb.size() / 3; ++i) differing += !same_pixel(film, reference, i);
       for (float v : film.rgb) nonfinite += !std::isfinite(v);
       worst.add(static_cast<double>(differing), "k=" + std::to_string(k));
-      per_k += (per_k.empty() ? "" : " ") + std::to_string(k) + ":" + std::to_string(differing);
+      if (!per_k.empty()) per_k += ' ';
+      per_k += std::to_string(k);
+      per_k += ':';
+      per_k += std::to_string(differing);
       if (!ctx.image_dir.empty())
         write_marked(ctx.image_dir + "/n15_" + variant + "_k" + std::to_string(k) + ".png", film,
                      reference);
@@ -291,7 +294,10 @@ void stress_n16(StressContext& ctx) {
           }
           delta_min = delta;
         }
-        per_s += (per_s.empty() ? "" : " ") + format_g(scale) + ":" + format_g(delta_min);
+        if (!per_s.empty()) per_s += ' ';
+        per_s += format_g(scale);
+        per_s += ':';
+        per_s += format_g(delta_min);
         if (delta_min > worst_delta_min) {
           worst_delta_min = delta_min;
           worst_at = "S=" + format_g(scale) + (first_loss.empty() ? "" : ", " + first_loss);

@@ -21,6 +21,15 @@ const std::set<std::string> kBaselineMustFail = {"N1", "N2",  "N3",  "N4",  "N6"
 
 class StressSuite : public testing::TestWithParam<StressTest> {};
 
+}  // namespace
+
+// Names the parameter in failure messages instead of dumping its bytes.
+void PrintTo(const StressTest& t, std::ostream* os) {
+  *os << t.id << " (" << t.title << ")";
+}
+
+namespace {
+
 TEST_P(StressSuite, RobustRowsPassAndBaselinesStillFail) {
   const StressTest& test = GetParam();
   StressContext ctx;
@@ -38,8 +47,9 @@ TEST_P(StressSuite, RobustRowsPassAndBaselinesStillFail) {
     }
   }
   EXPECT_GT(required, 0u) << "a test with no robust-path row checks nothing";
-  if (kBaselineMustFail.count(test.id))
+  if (kBaselineMustFail.count(test.id)) {
     EXPECT_GT(baseline_failures, 0u) << "no baseline row shows the hazard at this size";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Numerics, StressSuite,
