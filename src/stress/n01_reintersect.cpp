@@ -51,7 +51,8 @@ Ray spawn(const SpawnVariant& v, const SurfaceInfo& s, Vec3 w, float tmax, doubl
 size_t count_rehits(const Geometry& g, uint32_t prim, const SurfaceInfo& s, const SpawnVariant& v,
                     double extent, int rays, bool fold, StressRng& rng, double max_t_factor = 0.0) {
   size_t rehits = 0;
-  const double offset = glm::length(DVec3(s.p_error)) + 1e-30;
+  // The offset distance of the spec: how far the origin moves along the normal.
+  const double offset = glm::dot(glm::abs(DVec3(s.n_outward)), DVec3(s.p_error)) + 1e-30;
   for (int i = 0; i < 2 * rays; ++i) {
     Vec3 w(rng.unit_vector());
     if (fold && glm::dot(w, s.n_outward) < 0.f) w = -w;

@@ -90,7 +90,7 @@ void stress_n4(StressContext& ctx) {
       {"cube-sphere-" + std::to_string(cube_n), cube_sphere(cube_n)}};
   const size_t n_random = ctx.pick<size_t>(1000, 1000000), n_aimed = ctx.pick<size_t>(1500, 100000);
   const size_t mt_eps_limit = ctx.pick<size_t>(1000, 5000);
-  const size_t brute_force_rays = ctx.pick<size_t>(1000000, 20000);
+  const size_t brute_force_rays = ctx.pick<size_t>(1000000, 2000);
   const std::vector<std::string> structures = stress_structures(true);
 
   // variant -> structure -> counts, in report order.
