@@ -16,6 +16,10 @@ def number(v):
     return f"{v:.3g}"
 
 
+def esc(text):
+    return text.replace("|", "\\|")
+
+
 def load(paths):
     """One or more JSON files (comma-separated) of the same build, merged in order."""
     merged = None
@@ -52,9 +56,20 @@ def main():
         verdict = "PASS" if both_pass else ("FAIL" if r["required"] else "fail*")
         lines.append(
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
-                r["test"], r["variant"], r["structure"], r["metric"], number(r["measured"]),
+                r["test"], r["variant"], r["structure"], esc(r["metric"]), number(r["measured"]),
                 number(n["measured"]) if n else "-", number(r["threshold"]), verdict,
-                r["detail"].replace("|", "/")))
+                esc(r["detail"])))
+    # Tests only the native file has (not run in the default build this time).
+    default_keys = {(r["test"], r["variant"], r["structure"], r["metric"]) for r in default["rows"]}
+    for r in native["rows"]:
+        key = (r["test"], r["variant"], r["structure"], r["metric"])
+        if key in default_keys or any(d["test"] == r["test"] for d in default["rows"]):
+            continue
+        verdict = "PASS" if r["pass"] else ("FAIL" if r["required"] else "fail*")
+        lines.append(
+            "| {} | {} | {} | {} | - | {} | {} | {} | {} |".format(
+                r["test"], r["variant"], r["structure"], esc(r["metric"]), number(r["measured"]),
+                number(r["threshold"]), verdict, esc(r["detail"])))
     seconds = {t["id"]: t["seconds"] for t in default["tests"]}
     lines += ["", "Seconds per test (default build): " +
               ", ".join(f"{k} {v:.1f}" for k, v in seconds.items()) + "."]
