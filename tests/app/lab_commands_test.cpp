@@ -71,7 +71,9 @@ TEST(StressCommand, RunsTheChosenTestsAndWritesEveryRow) {
   bool textbook_failed = false;
   for (const auto& r : j["rows"]) {
     ids.insert(r["test"].get<std::string>());
-    if (r["required"].get<bool>()) EXPECT_TRUE(r["pass"].get<bool>()) << r.dump();
+    if (r["required"].get<bool>()) {
+      EXPECT_TRUE(r["pass"].get<bool>()) << r.dump();
+    }
     if (r["variant"] == "textbook" && !r["pass"].get<bool>()) textbook_failed = true;
   }
   EXPECT_EQ(ids, (std::set<std::string>{"N3", "N11"}));
