@@ -21,15 +21,18 @@ def esc(text):
 
 
 def load(paths):
-    """One or more JSON files (comma-separated) of the same build, merged in order."""
+    """One or more JSON files (comma-separated) of the same build, merged in
+    order: a test a later file ran replaces that test's rows from earlier ones
+    (a re-run of a few tests on top of a whole-suite run)."""
     merged = None
     for path in paths.split(","):
         doc = json.load(open(path))
         if merged is None:
             merged = doc
         else:
-            merged["tests"] += doc["tests"]
-            merged["rows"] += doc["rows"]
+            rerun = {t["id"] for t in doc["tests"]}
+            merged["tests"] = [t for t in merged["tests"] if t["id"] not in rerun] + doc["tests"]
+            merged["rows"] = [r for r in merged["rows"] if r["test"] not in rerun] + doc["rows"]
     order = {f"N{i}": i for i in range(1, 19)}
     merged["tests"].sort(key=lambda t: order.get(t["id"], 99))
     merged["rows"].sort(key=lambda r: order.get(r["test"], 99))  # stable: keeps row order

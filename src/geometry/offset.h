@@ -4,6 +4,8 @@
 // offset scales with the scene instead of being a fixed epsilon (NUMERICS.md H1).
 
 #include "core/math.h"
+#include "core/ray.h"
+#include "geometry/numerics.h"
 
 #include <bit>
 #include <cstdint>
@@ -41,6 +43,26 @@ inline Vec3 offset_ray_origin_rtg6(Vec3 p, Vec3 n, Vec3 w) {
     po[i] = std::fabs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : moved;
   }
   return po;
+}
+
+/// Where a secondary ray leaving p in direction w starts under each spawn
+/// policy: the error-bound offset (robust), the RTG6 ulp offset, or the unmoved
+/// point (textbook, which relies on spawn_tmin instead). The one policy the
+/// integrator and the stress suite share.
+inline Vec3 spawn_origin(Numerics numerics, Vec3 p, Vec3 err, Vec3 n, Vec3 w) {
+  if (numerics == Numerics::kRobust) [[likely]]
+    return offset_ray_origin(p, err, n, w);
+  return numerics == Numerics::kRtg6 ? offset_ray_origin_rtg6(p, n, w) : p;
+}
+
+/// The t_min a spawned ray carries: 0 where its origin was moved off the surface.
+inline float spawn_tmin(Numerics numerics) {
+  return numerics == Numerics::kTextbook ? kTextbookEpsilon : 0.f;
+}
+
+inline Ray spawn_ray(Numerics numerics, Vec3 p, Vec3 err, Vec3 n, Vec3 w,
+                     float tmax = kInfinity) {
+  return {spawn_origin(numerics, p, err, n, w), w, spawn_tmin(numerics), tmax};
 }
 
 }  // namespace whitted

@@ -58,13 +58,9 @@ class WhittedIntegrator {
                    float travelled) const;
   /// Fraction of the light that reaches `origin` along `dir` within `dist`.
   Color transmittance(Vec3 origin, Vec3 dir, float dist, TraceContext& ctx) const;
-  /// Where a ray leaving surface point s in direction w starts, and the tmin it
-  /// carries: error-bound offsets (robust), RTG6 ulp offsets, or the textbook's
-  /// unmoved point with a fixed epsilon (Geometry::numerics selects).
+  /// Where a ray leaving surface point s in direction w starts (geometry/offset.h).
   Vec3 spawn_origin(const SurfaceInfo& s, Vec3 n, Vec3 w) const {
-    if (numerics_ == Numerics::kRobust) [[likely]]
-      return offset_ray_origin(s.p, s.p_error, n, w);
-    return numerics_ == Numerics::kRtg6 ? offset_ray_origin_rtg6(s.p, n, w) : s.p;
+    return whitted::spawn_origin(numerics_, s.p, s.p_error, n, w);
   }
   float spawn_tmin() const { return spawn_tmin_; }
   void spawn(Vec3 origin, Vec3 dir, RayKind kind, int depth, Color k, Color weight, float travelled,

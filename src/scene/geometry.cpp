@@ -27,9 +27,9 @@ void Geometry::bounds(std::vector<Aabb>& boxes, std::vector<Vec3>& centres) cons
     // Triangles no test can ever hit stay out of every structure (NUMERICS.md
     // H9): zero area (exactly, in double: float products are exact there) and,
     // as Embree does, coordinates beyond 1.844e18, whose squares overflow float.
-    // NaN and Inf boxes are not finite and builders drop them already.
+    // A NaN vertex must be tested here: min/max drop a NaN, so its box looks finite.
     const DVec3 e1 = DVec3(p1) - DVec3(p0), e2 = DVec3(p2) - DVec3(p0);
-    if (glm::cross(e1, e2) == DVec3(0.0) ||
+    if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2) || glm::cross(e1, e2) == DVec3(0.0) ||
         max_component(glm::max(abs(b.lo), abs(b.hi))) > kMaxCoordinate)
       b = Aabb{};
     boxes[i] = b;

@@ -9,6 +9,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <cstring>
+
 namespace whitted {
 
 namespace {
@@ -33,23 +35,21 @@ std::vector<SpawnVariant> spawn_variants() {
 }
 
 Ray spawn(const SpawnVariant& v, const SurfaceInfo& s, Vec3 w, float tmax, double extent) {
-  switch (v.policy) {
-    case 0:
-      return {offset_ray_origin(s.p, s.p_error, s.n_outward, w), w, 0.f, tmax};
-    case 1:
-      return {offset_ray_origin_rtg6(s.p, s.n_outward, w), w, 0.f, tmax};
-    default: {
-      const float tmin = v.tmin_of_extent > 0 ? float(v.tmin_of_extent * extent) : v.tmin_fixed;
-      return {s.p, w, tmin, tmax};
-    }
-  }
+  if (v.policy == 0) return spawn_ray(Numerics::kRobust, s.p, s.p_error, s.n_outward, w, tmax);
+  if (v.policy == 1) return spawn_ray(Numerics::kRtg6, s.p, s.p_error, s.n_outward, w, tmax);
+  // Fixed-epsilon variants: the unmoved point behind a t_min of their own.
+  const float tmin = v.tmin_of_extent > 0 ? float(v.tmin_of_extent * extent) : v.tmin_fixed;
+  return {s.p, w, tmin, tmax};
 }
 
 /// Re-hits of primitive `prim` by the spawned rays: both query kinds, rays in
 /// uniform directions (`fold` folds them to the outward side) and rays towards
 /// random points. `max_t`: only hits nearer than this count (non-convex shapes).
+/// `real`: when given, re-hits it proves to be real crossings are counted there
+/// instead (non-convex quadrics).
 size_t count_rehits(const Geometry& g, uint32_t prim, const SurfaceInfo& s, const SpawnVariant& v,
-                    double extent, int rays, bool fold, StressRng& rng, double max_t_factor = 0.0) {
+                    double extent, int rays, bool fold, StressRng& rng, double max_t_factor = 0.0,
+                    size_t* real = nullptr) {
   size_t rehits = 0;
   // The offset distance of the spec: how far the origin moves along the normal.
   const double offset = glm::dot(glm::abs(DVec3(s.n_outward)), DVec3(s.p_error)) + 1e-30;
@@ -64,13 +64,18 @@ size_t count_rehits(const Geometry& g, uint32_t prim, const SurfaceInfo& s, cons
       tmax = float(glm::length(d));
     }
     const Ray r = spawn(v, s, w, tmax, extent);
-    Hit h{r.tmax};
-    bool hit = g.intersect(prim, r, h);
-    if (hit && max_t_factor > 0 && double(h.t) >= max_t_factor * offset) hit = false;
-    Hit any{r.tmax};
-    const bool occluded =
-        g.intersect(prim, r, any) && !(max_t_factor > 0 && double(any.t) >= max_t_factor * offset);
-    rehits += (hit ? 1 : 0) + (occluded ? 1 : 0);
+    // Both queries (closest hit and any hit) go through the same primitive test.
+    for (int query = 0; query < 2; ++query) {
+      Hit h{r.tmax};
+      if (!g.intersect(prim, r, h)) continue;
+      if (max_t_factor > 0 && double(h.t) >= max_t_factor * offset) continue;
+      if (real &&
+          quadric_rehit_is_real_crossing(g.quadrics[prim - g.quadric_begin()], s.p, r, h.t)) {
+        ++*real;
+        continue;
+      }
+      ++rehits;
+    }
   }
   return rehits;
 }
@@ -134,7 +139,7 @@ std::vector<StressRow> convex_reintersection(int shapes, int rays, double offset
     if (v.policy == 2 && v.tmin_of_extent == 0.0 && v.numerics == Numerics::kRobust) continue;
     for (int kind = 0; kind < 5; ++kind) {
       StressRng rng(seed + uint64_t(kind));
-      size_t rehits = 0, hits = 0;
+      size_t rehits = 0, hits = 0, real = 0;
       for (int i = 0; i < shapes; ++i) {
         const double radius = rng.log_uniform(-4, 4);
         SceneBuilder b("n2");
@@ -178,12 +183,18 @@ std::vector<StressRow> convex_reintersection(int shapes, int rays, double offset
         ++hits;
         const SurfaceInfo s = g.surface(r, hit);
         const double extent = glm::length(DVec3(box.extent()));
-        // Cones and hyperboloids are not convex: later hits can be real.
-        const double max_t = (kind == 2 || kind == 4) ? 2.0 : 0.0;
-        rehits += count_rehits(g, 0, s, v, extent, rays, true, rng, max_t);
+        // Cones and hyperboloids are not convex: later hits can be real. The
+        // spec's window (t < 2 x offset) still admits real ones on a saddle
+        // that a ray leaves nearly tangent, so those are proved real and set apart.
+        const bool non_convex = kind == 2 || kind == 4;
+        rehits += count_rehits(g, 0, s, v, extent, rays, true, rng, non_convex ? 2.0 : 0.0,
+                               non_convex ? &real : nullptr);
       }
-      char detail[160];
+      char detail[200];
       std::snprintf(detail, sizeof detail, "%zu hits x %d rays x 2 queries", hits, 2 * rays);
+      if (kind == 2 || kind == 4)
+        std::snprintf(detail + std::strlen(detail), sizeof detail - std::strlen(detail),
+                      "; %zu real crossings within 2 x offset set apart (binary128)", real);
       // RTG6 is specified for triangles (N1): its 256-ulp step assumes a hit
       // point accurate to a few ulps of itself, as barycentric interpolation
       // gives, not o + t d of a ray from far away (quadrics), so here it is

@@ -113,13 +113,7 @@ std::vector<StressRow> acne_image(int size, const std::vector<Placement>& placem
             continue;
           }
           const Vec3 n = glm::dot(si.n_outward, cam.dir) < 0.f ? si.n_outward : -si.n_outward;
-          Ray shadow{si.p, lf, 0.f, kInfinity};
-          if (v.numerics == Numerics::kRobust)
-            shadow.org = offset_ray_origin(si.p, si.p_error, n, lf);
-          else if (v.numerics == Numerics::kRtg6)
-            shadow.org = offset_ray_origin_rtg6(si.p, n, lf);
-          else
-            shadow.tmin = kTextbookEpsilon;
+          const Ray shadow = spawn_ray(v.numerics, si.p, si.p_error, n, lf);
           state[size_t(y) * size + x] = is.occluded(shadow) ? 3 : 1;
         }
       });

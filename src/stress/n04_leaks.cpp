@@ -9,9 +9,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 
 namespace whitted {
 
@@ -313,6 +316,62 @@ void stress_n5(StressContext& ctx) {
   }
 }
 
+namespace {
+
+/// A needle (area / perimeter^2 < 1e-12, NUMERICS.md N17) whose vertices are
+/// exact floats near the unit sphere. Float coordinates near 1 are 2^-24 apart,
+/// so an apex offset by a fraction of that from the long edge rounds onto it
+/// (collinear, not a needle). Instead the long edge is (a, b) ulps in a plane
+/// where both coordinates share the binade [0.5, 1) and the apex is the lattice
+/// point with a y - b x = 1 (extended Euclid): the nearest a lattice point can
+/// be to that line without lying on it, u^2 / L.
+std::array<DVec3, 3> float_needle(StressRng& rng) {
+  constexpr double u = 0x1p-24;
+  for (;;) {
+    const int i = int(rng.next() % 3), j = (i + 1 + int(rng.next() % 2)) % 3, k = 3 - i - j;
+    DVec3 c(0.0);
+    c[i] = std::round(rng.uniform(0.55, 0.68) * 4096.0) / 4096.0 * (rng.uniform() < 0.5 ? -1 : 1);
+    c[j] = std::round(rng.uniform(0.55, 0.68) * 4096.0) / 4096.0 * (rng.uniform() < 0.5 ? -1 : 1);
+    c[k] = std::round(rng.uniform(-0.4, 0.4) * 4096.0) / 4096.0;
+    const double radius = glm::length(c);
+    if (radius < 0.85 || radius > 1.0) continue;
+    const int64_t a = int64_t(rng.uniform(0.5, 0.7) * 0.05 / u),
+                  b = int64_t(rng.uniform(0.5, 0.7) * 0.05 / u);
+    // Extended Euclid: x0, y0 with a y0 - b x0 = gcd(a, b); needs gcd 1.
+    int64_t r0 = a, r1 = b, s0 = 1, s1 = 0, t0 = 0, t1 = 1;
+    while (r1 != 0) {
+      const int64_t q = r0 / r1;
+      std::tie(r0, r1) = std::pair(r1, r0 - q * r1);
+      std::tie(s0, s1) = std::pair(s1, s0 - q * s1);
+      std::tie(t0, t1) = std::pair(t1, t0 - q * t1);
+    }
+    if (r0 != 1) continue;
+    // s0 a + t0 b = 1, so (x, y) = (-t0, s0) has a y - b x = 1; slide it along
+    // (a, b) to the middle of the edge.
+    int64_t x = -t0, y = s0;
+    const double along = (double(x) * double(a) + double(y) * double(b)) /
+                         (double(a) * double(a) + double(b) * double(b));
+    const int64_t shift = int64_t(std::llround(0.5 - along));
+    x += shift * a;
+    y += shift * b;
+    DVec3 p1 = c, apex = c;
+    p1[i] += double(a) * u;
+    p1[j] += double(b) * u;
+    apex[i] += double(x) * u;
+    apex[j] += double(y) * u;
+    const std::array<DVec3, 3> v = {c, p1, apex};
+    bool exact = true;
+    for (const DVec3& p : v) exact = exact && DVec3(Vec3(p)) == p;
+    const DVec3 cross = glm::cross(v[1] - v[0], v[2] - v[0]);
+    const double perimeter =
+        glm::length(v[1] - v[0]) + glm::length(v[2] - v[1]) + glm::length(v[0] - v[2]);
+    const double ratio = 0.5 * glm::length(cross) / (perimeter * perimeter);
+    if (exact && ratio > 0 && ratio < 1e-12) return v;
+  }
+}
+
+}  // namespace
+
 void stress_n17(StressContext& ctx) {
   const TestMesh clean = icosphere(ctx.pick(4, 6));
   const uint32_t n_clean = static_cast<uint32_t>(clean.triangles.size());
@@ -329,8 +388,8 @@ void stress_n17(StressContext& ctx) {
   auto snap = [](DVec3 v) { return glm::round(v * 4096.0) / 4096.0; };
   for (int k = 0; k < kKinds; ++k)
     for (uint32_t i = 0; i < per_kind; ++i) {
-      // Near the surface, at the size of the mesh's own edges: junk where the
-      // rays go, not a second object across the interior.
+      // Near the surface, about three of the level-6 mesh's edges long: junk
+      // where the rays go, not a second object across the interior.
       const DVec3 c = snap(rng.unit_vector() * rng.uniform(0.9, 1.0));
       const DVec3 e = snap(rng.unit_vector() * 0.05), f = rng.unit_vector() * 0.05;
       glm::uvec3 t;
@@ -343,9 +402,11 @@ void stress_n17(StressContext& ctx) {
         case kCollinear:
           t = {vertex(c), vertex(c + e), vertex(c + 0.375 * e)};  // exact in float
           break;
-        case kNeedle:
-          t = {vertex(c), vertex(c + e), vertex(c + 0.5 * e + 1e-13 * f)};
+        case kNeedle: {
+          const std::array<DVec3, 3> v = float_needle(rng);
+          t = {vertex(v[0]), vertex(v[1]), vertex(v[2])};
           break;
+        }
         case kNaN:
           t = {vertex(c), vertex(c + e), vertex(DVec3(NAN, c.y, c.z))};
           break;
@@ -376,8 +437,21 @@ void stress_n17(StressContext& ctx) {
       at_bad.push_back({o, target - o});
     }
   }
+  // Which injected triangles the structures keep (each kind's count).
+  std::vector<Aabb> boxes;
+  std::vector<Vec3> centres;
+  g.bounds(boxes, centres);
+  size_t kept[kKinds] = {};
+  for (size_t i = 0; i < kind_of.size(); ++i) {
+    const Aabb& b = boxes[n_clean + i];
+    kept[kind_of[i]] += b.finite() && !b.empty();
+  }
+  std::string kept_list;
+  const char* kind_name[kKinds] = {"zero-area", "collinear", "needle", "NaN", "Inf", "huge"};
+  for (int k = 0; k < kKinds; ++k)
+    kept_list += std::string(k ? ", " : "") + kind_name[k] + " " + std::to_string(kept[k]);
   const std::string detail = std::to_string(per_kind) + " of each kind per " +
-                             std::to_string(n_clean) + " triangles; " +
+                             std::to_string(n_clean) + " triangles (kept: " + kept_list + "); " +
                              std::to_string(rays.size() + at_bad.size()) + " rays";
   for (const std::string& s : stress_structures(true)) {
     bool built = true;

@@ -663,6 +663,42 @@ int degenerate_solver_failures(bool textbook, int& cases) {
 
 }  // namespace
 
+bool quadric_rehit_is_real_crossing(const Quadric& q, Vec3 source, const Ray& spawned,
+                                    float t_hit) {
+  const DMat4& m = q.world_to_local;
+  QVec o, d;
+  for (int i = 0; i < 3; ++i) {
+    o[i] = m[3][i];
+    d[i] = 0;
+    for (int j = 0; j < 3; ++j) {
+      o[i] += Quad(m[j][i]) * spawned.org[j];
+      d[i] += Quad(m[j][i]) * spawned.dir[j];
+    }
+  }
+  Quad a, b, c;
+  line_coefficients(q.coef, o, d, a, b, c);
+  // The side the ray leaves towards: where f grows along it at the source point.
+  const DVec3 source_local(m * glm::dvec4(DVec3(source), 1.0));
+  const double leaving =
+      glm::dot(q.normal_to_world * gradient(q.coef, source_local), DVec3(spawned.dir));
+  // An origin on the surface or on the far side of it is what H1 is about.
+  if (!(c != 0) || (c > 0) != (leaving > 0)) return false;
+  Quad roots[2];
+  const int n = positive_roots({a, b, c}, roots);
+  const DVec3 size = q.clip_hi - q.clip_lo;
+  const double tol = 1e-6 * std::max({size.x, size.y, size.z, 1e-300});
+  for (int i = 0; i < n; ++i) {
+    if (roots[i] > Quad(t_hit) * (1 + Quad(1e-6))) break;
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) {
+      const Quad x = o[k] + roots[i] * d[k];
+      inside = inside && x >= Quad(q.clip_lo[k]) - tol && x <= Quad(q.clip_hi[k]) + tol;
+    }
+    if (inside) return true;
+  }
+  return false;
+}
+
 void stress_n7(StressContext& ctx) {
   const std::vector<Placement> placements = placement_grid(!ctx.full());
   // NUMERICS.md asks for 1e5 rays per category and quadric: spread over the placements.

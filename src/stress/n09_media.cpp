@@ -405,18 +405,9 @@ std::vector<std::pair<DVec3, DVec3>> contact_rays(const ContactCase& cc, size_t 
 }
 
 /// The continuation of a path through surface point s in direction w, as the
-/// integrator spawns it: error-bound offset, RTG6 ulp offset, or the unmoved
-/// point behind the fixed textbook epsilon.
+/// integrator spawns it.
 Ray spawn(Numerics numerics, const SurfaceInfo& s, Vec3 w) {
-  switch (numerics) {
-    case Numerics::kRobust:
-      break;
-    case Numerics::kRtg6:
-      return Ray{offset_ray_origin_rtg6(s.p, s.n_outward, w), w, 0.f, kInfinity};
-    case Numerics::kTextbook:
-      return Ray{s.p, w, kTextbookEpsilon, kInfinity};
-  }
-  return Ray{offset_ray_origin(s.p, s.p_error, s.n_outward, w), w, 0.f, kInfinity};
+  return spawn_ray(numerics, s.p, s.p_error, s.n_outward, w);
 }
 
 /// Where a path first got below the table, and whether the point it was spawned

@@ -208,18 +208,9 @@ Geometry shells(const TestMesh* mesh, double r, double delta, Numerics numerics)
 }
 
 /// The continuation of `ray` through the surface point `s`, as the integrator
-/// spawns it for Geometry::numerics: error-bound offset, RTG6 ulp offset, or
-/// the unmoved point behind the fixed textbook epsilon.
+/// spawns it for Geometry::numerics.
 Ray continuation(Numerics numerics, const SurfaceInfo& s, Vec3 dir) {
-  switch (numerics) {
-    case Numerics::kRobust:
-      break;
-    case Numerics::kRtg6:
-      return Ray{offset_ray_origin_rtg6(s.p, s.n_outward, dir), dir, 0.f, kInfinity};
-    case Numerics::kTextbook:
-      return Ray{s.p, dir, kTextbookEpsilon, kInfinity};
-  }
-  return Ray{offset_ray_origin(s.p, s.p_error, s.n_outward, dir), dir, 0.f, kInfinity};
+  return spawn_ray(numerics, s.p, s.p_error, s.n_outward, dir);
 }
 
 /// Camera rays: origins 4 r from the centre, aimed inside the ball of 0.9 r,

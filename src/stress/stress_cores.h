@@ -2,6 +2,7 @@
 // The measuring cores that N13 (far origin) re-runs at O = 1e5 ... 1e7, shared
 // between the files of their own tests.
 
+#include "geometry/quadric.h"
 #include "stress/stress_util.h"
 
 #include <string>
@@ -19,5 +20,13 @@ std::vector<StressRow> convex_reintersection(int shapes, int rays, double offset
 /// N3: acne pixels of the sphere-on-ground image at each placement.
 std::vector<StressRow> acne_image(int size, const std::vector<Placement>& placements,
                                   const std::string& image_dir, const std::string& test);
+
+/// Whether the hit at t_hit on quadric q of a ray spawned from surface point
+/// `source` is a real second crossing rather than self-intersection, decided in
+/// binary128 on the float ray: the origin lies strictly on the side the ray
+/// leaves towards (the gradient at `source`), and the exact line
+/// meets the clipped surface no later than t_hit (1 + 1e-6). Saddle surfaces
+/// (hyperboloids) curve back across a ray that leaves them nearly tangent.
+bool quadric_rehit_is_real_crossing(const Quadric& q, Vec3 source, const Ray& spawned, float t_hit);
 
 }  // namespace whitted

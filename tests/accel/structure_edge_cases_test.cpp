@@ -159,3 +159,27 @@ TEST(Grid, ResolutionFollowsTheLambdaRuleAndStepsAreBounded) {
 
 }  // namespace
 }  // namespace whitted
+
+namespace whitted {
+namespace {
+
+// NUMERICS.md H9: min/max drop a NaN operand, so a triangle with one NaN vertex
+// got the finite box of its other two and entered every structure (N17 found it).
+TEST(DegenerateTriangles, AreLeftOutOfEveryStructure) {
+  Geometry g;
+  g.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(NAN, 0, 0),
+                 Vec3(0, INFINITY, 0), Vec3(2e18f, 0, 0), Vec3(0.5f, 0, 0)};
+  g.tri_indices = {{0, 1, 2}, {0, 1, 3}, {3, 1, 2}, {0, 4, 2}, {0, 5, 2}, {0, 6, 1}, {0, 0, 2}};
+  g.tri_material.assign(g.tri_indices.size(), 0);
+  g.tri_object.assign(g.tri_indices.size(), 0);
+  std::vector<Aabb> boxes;
+  std::vector<Vec3> centres;
+  g.bounds(boxes, centres);
+  ASSERT_EQ(boxes.size(), 7u);
+  EXPECT_FALSE(boxes[0].empty());
+  for (size_t i = 1; i < boxes.size(); ++i)
+    EXPECT_TRUE(boxes[i].empty()) << "triangle " << i << " (NaN, Inf, huge or zero area) kept";
+}
+
+}  // namespace
+}  // namespace whitted
