@@ -20,6 +20,8 @@ add_executable(whitted_tests
   image/image_io_test.cpp
   render/optics_test.cpp
   render/medium_stack_test.cpp
+  render/adaptive_sampler_test.cpp
+  render/plan_test.cpp
   render/render_test.cpp
   render/sampler_test.cpp
   render/spd_sampling_test.cpp

@@ -19,6 +19,10 @@ namespace whitted {
 
 namespace {
 
+// NUMERICS.md 2.1's reference: 16 x 16 stratified samples, depth 32, no cutoff.
+constexpr int kReferenceSpp = 256;
+constexpr int kReferenceDepth = 32;
+
 /// "dir/out.exr" + ".cost.png" -> "dir/out.cost.png".
 std::string sibling(const std::string& output, const std::string& suffix) {
   std::filesystem::path p(output);
@@ -62,6 +66,25 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   cmd->add_option("--stats", a.stats_path, "Write render statistics as JSON to this file");
   cmd->add_flag("--spd-sampling", a.spd_sampling,
                 "Trace the SPD's (w+1) x (h+1) pixel-corner rays and average four per pixel");
+  cmd->add_option("--aa", a.aa,
+                  "Anti-aliasing: none (one ray through each pixel centre), uniform (--spp "
+                  "stratified samples) or adaptive (POV-Ray method 2 from the pixel corners)")
+      ->check(CLI::IsMember({"none", "uniform", "adaptive"}));
+  cmd->add_option("--aa-threshold", a.aa_threshold,
+                  "Adaptive: split a square whose corner samples differ by more than this "
+                  "(summed |dR|+|dG|+|dB| of the values clamped to [0,1])")
+      ->check(CLI::Range(0.0, 3.0))
+      ->default_val(a.aa_threshold);
+  cmd->add_option("--aa-depth", a.aa_depth,
+                  "Adaptive: the deepest split; at most (2^D+1)^2 samples per pixel")
+      ->check(CLI::Range(0, kMaxAaDepth))
+      ->default_val(a.aa_depth);
+  cmd->add_flag("--reference", a.reference,
+                "Render the high-quality reference of NUMERICS.md 2.1: robust numerics, depth 32, "
+                "no contribution cutoff, 16 x 16 stratified samples per pixel");
+  cmd->add_option("--plan-off", a.plan_off,
+                  "Switch RenderPlan skips off to measure them: shadow-rays, back-lights, "
+                  "reflection, refraction, brute-force, or all (comma-separated)");
   cmd->add_option("--numerics", a.numerics,
                   "Intersection and spawn arithmetic: robust (default), rtg6 (integer-ulp "
                   "offsets) or textbook (Moller-Trumbore, naive sphere, fixed 1e-4 epsilon)")
@@ -97,8 +120,25 @@ int run_render(const RenderArgs& a) {
     parse_accelerator_list(a.versus);
   }
 
+  const PlanSwitches plan_switches = PlanSwitches::parse_off(a.plan_off);
   if (a.spd_sampling && a.spp > 0)
     throw InputError("--spd-sampling: traces one ray per pixel corner; do not combine with --spp");
+  if (a.spd_sampling && !a.aa.empty())
+    throw InputError("--spd-sampling: is adaptive sampling at depth 0; do not combine with --aa");
+  if ((a.aa == "none" || a.aa == "adaptive") && a.spp > 0)
+    throw InputError("--spp: only applies to --aa uniform (got --aa " + a.aa + ")");
+  if (a.reference) {
+    const char* fixed = !a.aa.empty()             ? "--aa"
+                        : a.spp > 0               ? "--spp"
+                        : a.max_depth >= 0        ? "--max-depth"
+                        : a.min_contribution >= 0 ? "--min-contribution"
+                        : a.numerics != "robust"  ? "--numerics"
+                        : a.spd_sampling          ? "--spd-sampling"
+                                                  : nullptr;
+    if (fixed)
+      throw InputError(std::string("--reference: sets ") + fixed +
+                       " itself (NUMERICS.md 2.1); do not combine them");
+  }
   LoadOptions load_options;
   load_options.camera = a.camera;
   Scene scene = load_scene(a.scene, load_options);
@@ -111,6 +151,12 @@ int run_render(const RenderArgs& a) {
                      std::to_string(scene.image.height) + " pixels exceeds the limit of " +
                      std::to_string(kMaxImagePixels));
   if (a.spp > 0) scene.settings.spp = a.spp;
+  if (a.aa == "none") scene.settings.spp = 1;
+  if (a.reference) {
+    scene.settings.spp = kReferenceSpp;
+    scene.settings.max_depth = kReferenceDepth;
+    scene.settings.min_contribution = 0.f;
+  }
   scene.geometry.numerics = parse_numerics(a.numerics).value_or(Numerics::kRobust);
   if (a.spd_sampling) scene.settings.spd_ray_tree = true;
   if (a.max_depth >= 0) scene.settings.max_depth = a.max_depth;
@@ -123,7 +169,11 @@ int run_render(const RenderArgs& a) {
   options.accel = a.accel;
   options.accel_options = accel_options;
   options.cost = cost;
-  options.corner_sampling = a.spd_sampling;
+  if (a.spd_sampling || a.aa == "adaptive") {
+    options.aa = RenderOptions::Aa::kAdaptive;
+    options.adaptive = {static_cast<float>(a.aa_threshold), a.spd_sampling ? 0 : a.aa_depth};
+  }
+  options.plan = plan_switches;
   options.threads = a.threads;
   options.seed = a.seed;
   options.progress = [&bar](int done, int total) { bar.update(done, total); };
@@ -170,16 +220,25 @@ int run_render(const RenderArgs& a) {
     write_text_file(a.stats_path, render_stats_json(a.scene, scene, result, times));
   if (!a.quiet) {
     const RayCounters& c = result.counters;
+    char sampling[96];
+    if (options.aa == RenderOptions::Aa::kAdaptive)
+      std::snprintf(
+          sampling, sizeof sampling, "aa=adaptive(%g, depth %d, %.2f samples/pixel)",
+          double(options.adaptive.threshold), options.adaptive.depth,
+          double(c.of(RayKind::kCamera)) / (double(scene.image.width) * scene.image.height));
+    else
+      std::snprintf(sampling, sizeof sampling, "spp=%d", scene.settings.spp);
     std::printf(
-        "rendered %dx%d spp=%d accel=%s in %.3f s (build %.3f s): %llu rays (camera %llu, shadow "
+        "rendered %dx%d %s accel=%s in %.3f s (build %.3f s): %llu rays (camera %llu, shadow "
         "%llu, reflection %llu, refraction %llu), %.2f Mrays/s -> %s\n",
-        scene.image.width, scene.image.height, scene.settings.spp, result.plan.accel.c_str(),
-        result.render_s, result.build_s, static_cast<unsigned long long>(c.total()),
+        scene.image.width, scene.image.height, sampling, result.plan.accel.c_str(), result.render_s,
+        result.build_s, static_cast<unsigned long long>(c.total()),
         static_cast<unsigned long long>(c.of(RayKind::kCamera)),
         static_cast<unsigned long long>(c.of(RayKind::kShadow)),
         static_cast<unsigned long long>(c.of(RayKind::kReflection)),
         static_cast<unsigned long long>(c.of(RayKind::kRefraction)), mrays_per_second(result),
         a.output.c_str());
+    if (!a.stats_path.empty()) std::printf("plan:\n%s", result.plan.describe().c_str());
   }
   return kExitOk;
 }

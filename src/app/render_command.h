@@ -25,6 +25,12 @@ struct RenderArgs {
   uint64_t seed = 0;
   bool quiet = false;
   bool spd_sampling = false;
+  std::string aa;  ///< none | uniform | adaptive; empty: uniform at the scene's spp
+  double aa_threshold = 0.3;
+  int aa_depth = 3;
+  bool reference = false;
+  std::string plan_off;  ///< RenderPlan skips switched off, comma-separated, or "all" ///<
+                         ///< NUMERICS.md 2.1's reference settings
   std::string numerics = "robust";  ///< robust | rtg6 | textbook (NUMERICS.md baselines)
   std::string command_line;
 };

@@ -22,6 +22,17 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
   j["scene"] = scene_path;
   j["accel"] = r.plan.accel;
   j["image"] = {scene.image.width, scene.image.height};
+  const double pixels = double(scene.image.width) * double(scene.image.height);
+  if (r.aa == RenderOptions::Aa::kAdaptive) {
+    j["sampling"] = {{"aa", "adaptive"},
+                     {"threshold", r.adaptive.threshold},
+                     {"depth", r.adaptive.depth},
+                     {"samples_per_pixel", double(c.of(RayKind::kCamera)) / pixels}};
+  } else {
+    j["sampling"] = {{"aa", scene.settings.spp == 1 ? "none" : "uniform"},
+                     {"spp", scene.settings.spp},
+                     {"samples_per_pixel", double(c.of(RayKind::kCamera)) / pixels}};
+  }
   j["spp"] = scene.settings.spp;
   j["max_depth"] = scene.settings.max_depth;
   j["time_s"] = {
@@ -34,10 +45,22 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
   j["hits"] = {{"camera", c.camera_hits}};
   j["deepest_depth"] = c.deepest;
   j["mrays_per_s"] = mrays_per_second(r);
-  j["plan"] = {{"shadow_rays", r.plan.shadow_rays},
-               {"reflection", r.plan.reflection},
-               {"refraction", r.plan.refraction},
-               {"fresnel", r.plan.fresnel},
+  json off = json::array();
+  for (size_t i = 0; i < kSkipNames.size(); ++i)
+    if (!r.plan.switches.enabled[i]) off.push_back(kSkipNames[i]);
+  j["plan"] = {{"uses",
+                {{"lights_and_geometry", r.plan.has_lights_and_geometry},
+                 {"reflective", r.plan.has_reflective},
+                 {"transmissive", r.plan.has_transmissive},
+                 {"fresnel", r.plan.has_fresnel}}},
+               {"runs",
+                {{"shadow_rays", r.plan.shadow_rays},
+                 {"back_light_shadow_rays", r.plan.back_light_shadow_rays},
+                 {"reflection", r.plan.reflection},
+                 {"zero_weight_reflection", r.plan.zero_weight_reflection},
+                 {"refraction", r.plan.refraction},
+                 {"zero_weight_refraction", r.plan.zero_weight_refraction}}},
+               {"skips_off", off},
                {"accel", r.plan.accel},
                {"accel_reason", r.plan.accel_reason}};
   j["accel_stats"] = {{"name", r.accel.name},

@@ -1,33 +1,94 @@
 #include "render/plan.h"
 
 #include "accel/list.h"
+#include "core/error.h"
 
+#include <sstream>
 #include <vector>
 
 namespace whitted {
 
-RenderPlan make_plan(const Scene& scene, const std::string& requested_accel) {
+PlanSwitches PlanSwitches::parse_off(const std::string& list) {
+  PlanSwitches s;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item == "all") {
+      s.enabled.fill(false);
+      continue;
+    }
+    bool known = false;
+    for (size_t i = 0; i < kSkipNames.size(); ++i)
+      if (item == kSkipNames[i]) {
+        s.enabled[i] = false;
+        known = true;
+      }
+    if (!known) {
+      std::string names = "all";
+      for (const char* n : kSkipNames) names += std::string(", ") + n;
+      throw InputError("--plan-off: unknown skip '" + item + "' (expected: " + names + ")");
+    }
+  }
+  return s;
+}
+
+RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
+                     const PlanSwitches& switches) {
   const Geometry& g = scene.geometry;
   std::vector<bool> used(scene.materials.size(), false);
   for (uint32_t p = 0; p < g.primitive_count(); ++p) used[g.material_of(p)] = true;
   RenderPlan plan;
-  plan.reflection = plan.refraction = plan.fresnel = false;
+  plan.switches = switches;
+  plan.has_reflective = plan.has_transmissive = plan.has_fresnel = false;
   for (size_t m = 0; m < used.size(); ++m) {
     if (!used[m]) continue;
     const Material& mat = scene.materials[m];
-    plan.reflection = plan.reflection || mat.is_reflective() || mat.is_transmissive();
-    plan.refraction = plan.refraction || mat.is_transmissive();
-    plan.fresnel = plan.fresnel || (mat.is_transmissive() && mat.fresnel);
+    plan.has_reflective = plan.has_reflective || mat.is_reflective();
+    plan.has_transmissive = plan.has_transmissive || mat.is_transmissive();
+    plan.has_fresnel = plan.has_fresnel || (mat.is_transmissive() && mat.fresnel);
   }
-  if (scene.settings.max_depth <= 1) plan.reflection = plan.refraction = false;
-  plan.shadow_rays = !scene.lights.empty() && g.primitive_count() > 0;
+  plan.has_lights_and_geometry = !scene.lights.empty() && g.primitive_count() > 0;
+  const bool secondary = scene.settings.max_depth > 1;
+
+  plan.shadow_rays = plan.has_lights_and_geometry || !switches.on(Skip::kShadowRays);
+  plan.back_light_shadow_rays = !switches.on(Skip::kBackLights);
+  // Transmissive materials reflect too (Fresnel, total internal reflection),
+  // and the SPD's ray tree spawns a reflection ray from them whatever kr.
+  plan.reflection = secondary && (plan.has_reflective || plan.has_transmissive ||
+                                  !switches.on(Skip::kReflection));
+  plan.zero_weight_reflection = secondary && !switches.on(Skip::kReflection);
+  plan.refraction = secondary && (plan.has_transmissive || !switches.on(Skip::kRefraction));
+  plan.zero_weight_refraction = secondary && !switches.on(Skip::kRefraction);
   plan.accel = requested_accel;
-  if (g.bounded_count() < kMinPrimitivesForStructure && requested_accel != ListAccel::kName) {
+  if (switches.on(Skip::kBruteForce) && g.bounded_count() < kMinPrimitivesForStructure &&
+      requested_accel != ListAccel::kName) {
     plan.accel = ListAccel::kName;
     plan.accel_reason = "fewer than " + std::to_string(kMinPrimitivesForStructure) +
                         " bounded primitives: brute force is cheapest";
   }
   return plan;
+}
+
+std::string RenderPlan::describe() const {
+  std::ostringstream o;
+  auto line = [&](Skip s, bool skipped, const std::string& what) {
+    o << "  " << kSkipNames[size_t(s)] << ": "
+      << (!switches.on(s) ? "off (measuring)"
+          : skipped       ? "skipped"
+                          : "needed")
+      << " - " << what << "\n";
+  };
+  line(Skip::kShadowRays, !shadow_rays, "shadow rays (lights and geometry to occlude them)");
+  line(Skip::kBackLights, !back_light_shadow_rays,
+       "shadow rays to lights behind the surface (n.l <= 0)");
+  line(Skip::kReflection, !zero_weight_reflection && !has_reflective,
+       reflection ? "reflection path (rays only where kr > 0)" : "reflection path");
+  line(Skip::kRefraction, !refraction,
+       "refraction, medium tracking and Fresnel (" +
+           std::string(has_fresnel ? "Fresnel used" : "no Fresnel") + ")");
+  line(Skip::kBruteForce, !accel_reason.empty(),
+       "structure: " + accel + (accel_reason.empty() ? "" : " (" + accel_reason + ")"));
+  return o.str();
 }
 
 }  // namespace whitted

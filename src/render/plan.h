@@ -1,25 +1,61 @@
 #pragma once
-// RenderPlan: what the scene actually uses, decided once before rendering, so a
-// scene never pays for machinery it does not need (DESIGN.md 1).
+// RenderPlan (DESIGN.md 1): the scene is analysed once before rendering and
+// only the paths it needs run. Each skip can be switched off for measurement
+// (`whitted render --plan-off`); a skip never changes a pixel, only the work.
 
 #include "scene/scene.h"
 
+#include <array>
 #include <string>
 
 namespace whitted {
 
+/// The skips, each with what switching it off makes the integrator do instead.
+enum class Skip : uint8_t {
+  kShadowRays,  ///< no light loop without lights or without geometry to occlude them
+  kBackLights,  ///< no shadow ray to a light behind the surface (n.l <= 0); off: traced, unused
+  kReflection,  ///< no reflection ray of zero weight; off: one at every hit below max depth
+  kRefraction,  ///< no refraction, medium tracking or Fresnel without transmission; off:
+                ///< the whole refraction path and a refraction ray at every hit
+  kBruteForce,  ///< brute force below kMinPrimitivesForStructure; off: the structure asked for
+  kCount,
+};
+
+inline constexpr std::array<const char*, size_t(Skip::kCount)> kSkipNames = {
+    "shadow-rays", "back-lights", "reflection", "refraction", "brute-force"};
+
+/// Which skips may be applied (all, unless switched off).
+struct PlanSwitches {
+  std::array<bool, size_t(Skip::kCount)> enabled{true, true, true, true, true};
+  bool on(Skip s) const { return enabled[size_t(s)]; }
+  /// "reflection,back-lights" or "all"; throws InputError naming the option.
+  static PlanSwitches parse_off(const std::string& list);
+};
+
 struct RenderPlan {
-  bool shadow_rays = true;   ///< lights and geometry that could occlude them
-  bool reflection = true;    ///< some material reflects (or refracts: Fresnel and TIR reflect)
-  bool refraction = true;    ///< some material transmits: media stack and Snell
-  bool fresnel = true;       ///< some transmissive material uses Fresnel
-  std::string accel;         ///< the structure actually used
-  std::string accel_reason;  ///< why it differs from the one asked for, if it does
+  // What the scene uses.
+  bool has_lights_and_geometry = true;
+  bool has_reflective = true;    ///< some material reflects (kr > 0)
+  bool has_transmissive = true;  ///< some material transmits (kt > 0)
+  bool has_fresnel = true;       ///< some transmissive material uses Fresnel
+  // What runs.
+  bool shadow_rays = true;              ///< the light loop
+  bool back_light_shadow_rays = false;  ///< shadow rays to lights behind the surface
+  bool reflection = true;               ///< the reflection path (per material: kr > 0)
+  bool zero_weight_reflection = false;  ///< reflection rays whatever kr
+  bool refraction = true;               ///< the refraction path (per material: kt > 0)
+  bool zero_weight_refraction = false;  ///< the refraction path at every hit
+  std::string accel;                    ///< the structure actually used
+  std::string accel_reason;             ///< why it differs from the one asked for, if it does
+  PlanSwitches switches;
+  /// One line per decision, for --stats and the summary.
+  std::string describe() const;
 };
 
 /// Below this many bounded primitives a structure costs more than it saves.
 inline constexpr uint32_t kMinPrimitivesForStructure = 4;
 
-RenderPlan make_plan(const Scene& scene, const std::string& requested_accel);
+RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
+                     const PlanSwitches& switches = {});
 
 }  // namespace whitted

@@ -10,6 +10,7 @@
 
 #include <pmmintrin.h>
 #include <xmmintrin.h>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 
@@ -83,13 +84,14 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
   for (const RayCounters& c : tile_counters) result.counters += c;
 }
 
-/// SPD sampling (../shared/scenes/spd/README.md): one ray per pixel corner,
-/// traced once however many pixels share it; rows in parallel, so the result
-/// does not depend on the thread count.
+/// Adaptive supersampling (adaptive_sampler.h) and, at depth 0, the SPD's
+/// sampling (../shared/scenes/spd/README.md): one ray per pixel corner, traced
+/// once however many pixels share it, then each pixel refined on its own
+/// lattice. Rows in parallel; every value is a pure function of its position.
 template <bool kCount>
-void render_corners(const Scene& scene, const RenderOptions& options,
-                    const SceneIntersector& intersector, const TextureSampler* textures,
-                    RenderResult& result) {
+void render_adaptive(const Scene& scene, const RenderOptions& options,
+                     const SceneIntersector& intersector, const TextureSampler* textures,
+                     RenderResult& result) {
   const int w = scene.image.width, h = scene.image.height;
   const float aspect = static_cast<float>(w) / static_cast<float>(h);
   const WhittedIntegrator<kCount> integrator(scene, intersector, result.plan, textures,
@@ -97,8 +99,10 @@ void render_corners(const Scene& scene, const RenderOptions& options,
   const size_t cw = static_cast<size_t>(w) + 1;
   std::vector<Color> corners(cw * (static_cast<size_t>(h) + 1));
   std::vector<float> corner_cost(kCount ? corners.size() : 0);
-  std::vector<RayCounters> row_counters(static_cast<size_t>(h) + 1);
+  std::vector<RayCounters> row_counters(static_cast<size_t>(2 * h) + 1);
+  const int depth = std::clamp(options.adaptive.depth, 0, kMaxAaDepth);
   std::atomic<int> done{0};
+  const int steps = depth > 0 ? 2 * h + 1 : h + 1;  // progress: corner rows, then pixel rows
   tbb::parallel_for(tbb::blocked_range<int>(0, h + 1, 1), [&](const tbb::blocked_range<int>& r) {
     set_denormal_modes();
     for (int y = r.begin(); y != r.end(); ++y) {
@@ -111,18 +115,39 @@ void render_corners(const Scene& scene, const RenderOptions& options,
         if (kCount) corner_cost[y * cw + x] = static_cast<float>(ctx.cost.cost());
       }
       const int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
-      if (options.progress) options.progress(finished, h + 1);
+      if (options.progress) options.progress(finished, steps);
     }
   });
   if (kCount) result.cost.assign(static_cast<size_t>(w) * h, 0.f);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const size_t a = y * cw + x, b = a + cw;
-      result.film.set(x, y, 0.25f * (corners[a] + corners[a + 1] + corners[b] + corners[b + 1]));
-      if (kCount)
-        result.cost[static_cast<size_t>(y) * w + x] =
-            0.25f * (corner_cost[a] + corner_cost[a + 1] + corner_cost[b] + corner_cost[b + 1]);
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, 1), [&](const tbb::blocked_range<int>& r) {
+    set_denormal_modes();
+    AdaptivePixel lattice(depth);
+    const double step = 1.0 / (lattice.side() - 1);
+    for (int y = r.begin(); y != r.end(); ++y) {
+      RayCounters& counters = row_counters[static_cast<size_t>(h + 1 + y)];
+      for (int x = 0; x < w; ++x) {
+        const size_t a = y * cw + x, b = a + cw;
+        TraceContext ctx;
+        const Color c = lattice.resolve(corners[a], corners[a + 1], corners[b], corners[b + 1],
+                                        options.adaptive.threshold, [&](int i, int j) {
+                                          const Ray ray = scene.camera.generate(
+                                              static_cast<float>((x + i * step) / w),
+                                              static_cast<float>((y + j * step) / h), aspect);
+                                          return integrator.trace_camera(ray, ctx);
+                                        });
+        result.film.set(x, y, c);
+        counters += ctx.counters;
+        if (kCount)
+          result.cost[static_cast<size_t>(y) * w + x] =
+              0.25f * (corner_cost[a] + corner_cost[a + 1] + corner_cost[b] + corner_cost[b + 1]) +
+              static_cast<float>(ctx.cost.cost());
+      }
+      if (depth > 0) {
+        const int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+        if (options.progress) options.progress(finished, steps);
+      }
     }
+  });
   for (const RayCounters& c : row_counters) result.counters += c;
 }
 
@@ -130,7 +155,12 @@ void render_corners(const Scene& scene, const RenderOptions& options,
 
 RenderResult render(const Scene& scene, const RenderOptions& options) {
   const int w = scene.image.width, h = scene.image.height;
-  RenderResult result{Film(w, h), {}, {}, make_plan(scene, options.accel), {}, 0.0, 0.0};
+  RenderResult result{Film(w, h), {},
+                      {},         make_plan(scene, options.accel, options.plan),
+                      options.aa, options.adaptive,
+                      {},         0.0,
+                      0.0};
+  result.adaptive.depth = std::clamp(result.adaptive.depth, 0, kMaxAaDepth);
 
   // Textures are opened only for scenes that use them, before any work is done.
   std::unique_ptr<TextureSampler> textures;
@@ -150,10 +180,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
 
   t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
-    if (options.corner_sampling && options.cost)
-      render_corners<true>(scene, options, intersector, textures.get(), result);
-    else if (options.corner_sampling)
-      render_corners<false>(scene, options, intersector, textures.get(), result);
+    const bool adaptive = options.aa == RenderOptions::Aa::kAdaptive;
+    if (adaptive && options.cost)
+      render_adaptive<true>(scene, options, intersector, textures.get(), result);
+    else if (adaptive)
+      render_adaptive<false>(scene, options, intersector, textures.get(), result);
     else if (options.cost)
       render_tiles<true>(scene, options, intersector, textures.get(), result);
     else

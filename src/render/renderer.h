@@ -4,6 +4,7 @@
 
 #include "accel/accel_options.h"
 #include "accel/accel_stats.h"
+#include "render/adaptive_sampler.h"
 #include "render/film.h"
 #include "render/plan.h"
 #include "render/ray_counters.h"
@@ -18,14 +19,20 @@ struct RenderOptions {
   std::string accel = "bvh";
   AccelOptions accel_options;
   /// Also record each pixel's traversal cost (nodes visited + primitive tests
-  /// over all rays of its samples' trees, averaged over samples): the cost image.
+  /// over all rays of its samples' trees, averaged over samples; adaptive: a
+  /// quarter of each corner's plus all of the pixel's own samples'): the cost image.
   bool cost = false;
   int threads = 0;  ///< 0: all hardware threads
   uint64_t seed = 0;
   int tile_size = 16;
-  /// The SPD's sampling: (w+1) x (h+1) rays through the pixel corners, each
-  /// pixel the average of its four, shared with its neighbours (spp ignored).
-  bool corner_sampling = false;
+  /// uniform: the scene's spp, stratified (1: the pixel centre). adaptive:
+  /// POV-Ray's method 2 from the (w+1) x (h+1) pixel-corner rays (spp ignored);
+  /// at depth 0 that is the SPD's sampling, each pixel the mean of its corners.
+  enum class Aa : uint8_t { kUniform, kAdaptive };
+  Aa aa = Aa::kUniform;
+  AdaptiveAa adaptive;
+  /// The RenderPlan's skips that may apply (all, unless measuring one).
+  PlanSwitches plan;
   /// Called with (tiles done, tiles total) from worker threads, at most once per tile.
   std::function<void(int, int)> progress;
 };
@@ -35,6 +42,8 @@ struct RenderResult {
   std::vector<float> cost;  ///< per pixel, row-major; empty unless options.cost
   RayCounters counters;
   RenderPlan plan;
+  RenderOptions::Aa aa = RenderOptions::Aa::kUniform;  ///< the sampling used
+  AdaptiveAa adaptive;                                 ///< its settings, when adaptive
   AccelStats accel;
   double build_s = 0.0;
   double render_s = 0.0;

@@ -55,7 +55,7 @@ WhittedIntegrator<kCount>::WhittedIntegrator(const Scene& scene,
       plan_(plan),
       textures_(textures),
       numerics_(intersector.geometry().numerics),
-      spawn_tmin_(numerics_ == Numerics::kTextbook ? kTextbookEpsilon : 0.f) {
+      spawn_tmin_(whitted::spawn_tmin(numerics_)) {
   if (scene.camera.type == CameraType::kPerspective)
     cone_angle_ = pixel_spread;
   else
@@ -166,12 +166,14 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       Color L = light_arriving(light, s.p, l, dist);
       if (!(max_component(L) > 0.f)) continue;
       const float ndl = glm::dot(ns, l);
-      if (ndl <= 0.f || glm::dot(n, l) <= 0.f)
-        continue;  // no light, and no shadow ray, from behind
+      const bool behind = ndl <= 0.f || glm::dot(n, l) <= 0.f;
+      // No light, and so no shadow ray, from behind (unless measuring the skip).
+      if (behind && !plan_.back_light_shadow_rays) continue;
       Vec3 o = spawn_origin(s, n, l);
       float shadow_dist =
           light.type == LightType::kDirectional ? kInfinity : glm::length(light.position - o);
       Color T = transmittance(o, l, shadow_dist, ctx);
+      if (behind) continue;
       if (!(max_component(T) > 0.f)) continue;
       float spec = 0.f;
       if (max_component(m.specular) > 0.f) {
@@ -188,7 +190,9 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
   const float next_travelled = travelled + hit.t * glm::length(ray.dir);
   Color kr = m.reflective;
   Color kt = m.transmissive;
-  if (plan_.refraction && m.is_transmissive() && m.thin_walled) {
+  // zero_weight_*: the plan's skips switched off, so the paths run at every hit.
+  const bool transmits = m.is_transmissive() || plan_.zero_weight_refraction;
+  if (plan_.refraction && transmits && m.thin_walled) {
     // A thin wall: straight through, no medium entered, Fresnel on the way.
     const Vec3 t = -wo;
     if (m.fresnel) {
@@ -196,11 +200,11 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       kr += kt * F;
       kt *= 1.f - F;
     }
-    if (max_component(kt) > 0.f) {
+    if (max_component(kt) > 0.f || plan_.zero_weight_refraction) {
       Vec3 o = spawn_origin(s, n, t);
       spawn(o, t, RayKind::kRefraction, depth, kt, weight, next_travelled, media, ctx, c);
     }
-  } else if (plan_.refraction && m.is_transmissive()) {
+  } else if (plan_.refraction && transmits) {
     // Indices on either side from the media stack; leaving pops this object.
     float n1, n2;
     MediumStack next;
@@ -222,7 +226,8 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
     const float eta = n1 / n2;
     const float cos_i = glm::dot(wo, ns);
     std::optional<Vec3> t = refract(wo, ns, eta);
-    if (!t || glm::dot(*t, n) >= 0.f) {
+    const bool through = t && glm::dot(*t, n) < 0.f;
+    if (!through) {
       kr += kt;  // total internal reflection: the refracted share joins the mirror ray
       kt = Color(0.f);
     } else if (m.fresnel) {
@@ -230,12 +235,13 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       kr += kt * F;
       kt *= 1.f - F;
     }
-    if (max_component(kt) > 0.f) {
+    if (through && (max_component(kt) > 0.f || plan_.zero_weight_refraction)) {
       Vec3 o = spawn_origin(s, n, *t);
       spawn(o, *t, RayKind::kRefraction, depth, kt, weight, next_travelled, next, ctx, c);
     }
   }
-  if (max_component(kr) > 0.f || (scene_.settings.spd_ray_tree && m.is_transmissive())) {
+  if (plan_.reflection && (max_component(kr) > 0.f || plan_.zero_weight_reflection ||
+                           (scene_.settings.spd_ray_tree && m.is_transmissive()))) {
     Vec3 r = reflect(wo, ns);
     if (glm::dot(r, n) <= 0.f) r = reflect(wo, n);  // a shading normal must not send it inside
     Vec3 o = spawn_origin(s, n, r);

@@ -67,7 +67,7 @@ TEST(App, RenderWritesEXRWithMetadataAndStatsJson) {
     EXPECT_TRUE(j["time_s"].contains(key));
   EXPECT_TRUE(j.contains("mrays_per_s"));
   EXPECT_TRUE(j.contains("plan"));
-  EXPECT_TRUE(j["plan"]["refraction"].get<bool>());
+  EXPECT_TRUE(j["plan"]["runs"]["refraction"].get<bool>());
 }
 
 TEST(App, PngIsSrgbEncodedAndSizeOverridesApply) {

@@ -16,7 +16,8 @@ std::string spd(const std::string& name) {
 RenderResult render_corners(Scene s, int threads = 0) {
   s.settings.spd_ray_tree = true;
   RenderOptions o;
-  o.corner_sampling = true;
+  o.aa = RenderOptions::Aa::kAdaptive;
+  o.adaptive.depth = 0;
   o.threads = threads;
   return render(s, o);
 }
