@@ -22,6 +22,7 @@ add_library(whitted_core STATIC
   app/render_command.cpp
   app/stats_json.cpp
   app/stress_command.cpp
+  app/sweep_command.cpp
   core/atomic_file.cpp
   geometry/quadric.cpp
   geometry/sphere.cpp
@@ -31,12 +32,15 @@ add_library(whitted_core STATIC
   image/compare.cpp
   image/heatmap.cpp
   image/image_io.cpp
+  image/metrics.cpp
+  image/plot.cpp
   lab/bench.cpp
   lab/cross_check.cpp
   lab/oracle.cpp
   lab/ray_sets.cpp
   lab/regress.cpp
   lab/regress_report.cpp
+  lab/sweep.cpp
   render/optics.cpp
   render/plan.cpp
   render/renderer.cpp

@@ -16,6 +16,7 @@ add_executable(whitted_tests
   geometry/triangle_test.cpp
   image/compare_test.cpp
   lab/oracle_test.cpp
+  lab/sweep_test.cpp
   image/flip_test.cpp
   image/image_io_test.cpp
   render/optics_test.cpp

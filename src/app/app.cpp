@@ -4,6 +4,7 @@
 #include "app/info_command.h"
 #include "app/regress_command.h"
 #include "app/stress_command.h"
+#include "app/sweep_command.h"
 
 #include "app/lab_commands.h"
 #include "app/render_command.h"
@@ -44,6 +45,9 @@ int run_app(int argc, const char* const* argv) {
   CLI::App* regress_cmd = add_regress_command(app, regress_args);
   StressArgs stress_args;
   CLI::App* stress_cmd = add_stress_command(app, stress_args);
+  SweepArgs sweep_args;
+  sweep_args.command_line = render_args.command_line;
+  CLI::App* sweep_cmd = add_sweep_command(app, sweep_args);
 
   try {
     app.parse(argc, argv);
@@ -67,6 +71,7 @@ int run_app(int argc, const char* const* argv) {
     if (diff_cmd->parsed()) return run_diff(diff_args);
     if (regress_cmd->parsed()) return run_regress(regress_args);
     if (stress_cmd->parsed()) return run_stress(stress_args);
+    if (sweep_cmd->parsed()) return run_sweep(sweep_args);
   } catch (const InputError& e) {
     std::fprintf(stderr, "whitted: %s\n", e.what());
     return kExitBadInput;
