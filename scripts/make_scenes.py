@@ -148,8 +148,33 @@ def whitted1980():
     }
 
 
+def diffuse_spheres():
+    """25 diffuse spheres, no reflection or transmission: what RenderPlan's skips
+    are measured on (bench/plan-skips.sh)."""
+    mats = {"clay": {"diffuse": [0.75, 0.35, 0.25]},
+            "sage": {"diffuse": [0.35, 0.6, 0.4], "specular": [0.3, 0.3, 0.3], "shininess": 40},
+            "slate": {"diffuse": [0.3, 0.35, 0.6]}}
+    names = list(mats)
+    objects = []
+    for i in range(5):
+        for j in range(5):
+            objects.append({"type": "sphere",
+                            "center": [-3 + 1.5 * i, -3 + 1.5 * j, -0.5 * ((i + j) % 3)],
+                            "radius": 0.6, "material": names[(5 * i + j) % 3]})
+    return {
+        "camera": {"type": "perspective", "eye": [0, 0, 9], "look_at": [0, 0, 0], "fov_y_deg": 45},
+        "image": {"width": 320, "height": 240},
+        "render": {"max_depth": 8, "background": [0.1, 0.1, 0.12], "ambient": [0.05, 0.05, 0.05]},
+        "materials": mats,
+        "lights": [{"type": "point", "position": [5, 6, 8]},
+                   {"type": "directional", "direction": [-0.4, -0.3, -1], "intensity": 0.6}],
+        "objects": objects,
+    }
+
+
 if __name__ == "__main__":
     icosahedron_obj(os.path.join(ROOT, "meshes", "icosahedron.obj"))
     write("showcase.json", showcase())
     write("cornell.json", cornell())
     write("whitted1980.json", whitted1980())
+    write("diffuse-spheres.json", diffuse_spheres())

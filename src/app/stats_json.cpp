@@ -48,7 +48,12 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
   json off = json::array();
   for (size_t i = 0; i < kSkipNames.size(); ++i)
     if (!r.plan.switches.enabled[i]) off.push_back(kSkipNames[i]);
-  j["plan"] = {{"uses",
+  // The first four keys keep their first meaning (keys are only ever added).
+  j["plan"] = {{"shadow_rays", r.plan.shadow_rays},
+               {"reflection", r.plan.reflection},
+               {"refraction", r.plan.refraction},
+               {"fresnel", r.plan.has_fresnel},
+               {"uses",
                 {{"lights_and_geometry", r.plan.has_lights_and_geometry},
                  {"reflective", r.plan.has_reflective},
                  {"transmissive", r.plan.has_transmissive},

@@ -3,6 +3,7 @@
 #include "accel/list.h"
 #include "core/error.h"
 
+#include <cstdio>
 #include <sstream>
 #include <vector>
 
@@ -71,23 +72,27 @@ RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
 
 std::string RenderPlan::describe() const {
   std::ostringstream o;
-  auto line = [&](Skip s, bool skipped, const std::string& what) {
-    o << "  " << kSkipNames[size_t(s)] << ": "
-      << (!switches.on(s) ? "off (measuring)"
-          : skipped       ? "skipped"
-                          : "needed")
-      << " - " << what << "\n";
+  auto line = [&](Skip s, bool applies, const std::string& what) {
+    char head[48];
+    std::snprintf(head, sizeof head, "  %-12s %-16s ", kSkipNames[size_t(s)],
+                  !switches.on(s) ? "off (measuring)" : applies ? "applies" : "not applicable");
+    o << head << what << "\n";
   };
-  line(Skip::kShadowRays, !shadow_rays, "shadow rays (lights and geometry to occlude them)");
+  line(Skip::kShadowRays, !shadow_rays,
+       has_lights_and_geometry ? "lights and geometry to occlude them: shadow rays traced"
+                               : "no lights or no geometry: no shadow rays");
   line(Skip::kBackLights, !back_light_shadow_rays,
-       "shadow rays to lights behind the surface (n.l <= 0)");
-  line(Skip::kReflection, !zero_weight_reflection && !has_reflective,
-       reflection ? "reflection path (rays only where kr > 0)" : "reflection path");
+       "no shadow ray to a light behind the surface (n.l <= 0)");
+  line(Skip::kReflection, !zero_weight_reflection && !has_reflective && !has_transmissive,
+       has_reflective || has_transmissive
+           ? "reflective or transmissive materials: reflection rays where kr > 0"
+           : "no reflective material: no reflection path");
   line(Skip::kRefraction, !refraction,
-       "refraction, medium tracking and Fresnel (" +
-           std::string(has_fresnel ? "Fresnel used" : "no Fresnel") + ")");
+       has_transmissive ? std::string("transmissive materials: refraction and medium tracking") +
+                              (has_fresnel ? ", Fresnel" : ", no Fresnel")
+                        : "no transmissive material: no refraction, media or Fresnel");
   line(Skip::kBruteForce, !accel_reason.empty(),
-       "structure: " + accel + (accel_reason.empty() ? "" : " (" + accel_reason + ")"));
+       accel_reason.empty() ? "structure: " + accel : "list: " + accel_reason);
   return o.str();
 }
 

@@ -67,7 +67,9 @@ TEST(App, RenderWritesEXRWithMetadataAndStatsJson) {
     EXPECT_TRUE(j["time_s"].contains(key));
   EXPECT_TRUE(j.contains("mrays_per_s"));
   EXPECT_TRUE(j.contains("plan"));
+  EXPECT_TRUE(j["plan"]["refraction"].get<bool>());
   EXPECT_TRUE(j["plan"]["runs"]["refraction"].get<bool>());
+  EXPECT_TRUE(j["plan"]["skips_off"].empty());
 }
 
 TEST(App, PngIsSrgbEncodedAndSizeOverridesApply) {

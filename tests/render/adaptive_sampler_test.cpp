@@ -181,5 +181,21 @@ TEST(AdaptiveRender, CommandLineChecksItsOptions) {
   EXPECT_NE(stats.find("\"aa\": \"adaptive\""), std::string::npos) << stats;
 }
 
+TEST(ReferenceRender, UsesTheNumericsSettingsOfSection21) {
+  test::TempDir dir;
+  const std::string scene = dir.write("s.json", kSpheres);
+  const test::AppRun r =
+      test::run_whitted({"render", scene, "-o", dir.file("ref.exr"), "-q", "--reference", "--width",
+                         "8", "--height", "6", "--stats", dir.file("ref.stats")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(dir.file("ref.stats"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string stats = text.str();
+  EXPECT_NE(stats.find("\"spp\": 256"), std::string::npos) << stats;
+  EXPECT_NE(stats.find("\"max_depth\": 32"), std::string::npos) << stats;
+  EXPECT_NE(stats.find("\"camera\": 12288"), std::string::npos) << "8 x 6 x 256 camera rays";
+}
+
 }  // namespace
 }  // namespace whitted
