@@ -22,6 +22,7 @@ add_executable(whitted_tests
   render/optics_test.cpp
   render/medium_stack_test.cpp
   render/adaptive_sampler_test.cpp
+  render/nonfinite_test.cpp
   render/plan_test.cpp
   render/render_test.cpp
   render/sampler_test.cpp

@@ -11,6 +11,7 @@
 #include "scene/limits.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -82,6 +83,11 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   cmd->add_flag("--reference", a.reference,
                 "Render the high-quality reference of NUMERICS.md 2.1: robust numerics, depth 32, "
                 "no contribution cutoff, 16 x 16 stratified samples per pixel");
+  cmd->add_option("--error-color", a.error_color,
+                  "R,G,B written instead of a NaN or infinite pixel (default: the scene's "
+                  "render.error_color, magenta)")
+      ->expected(3)
+      ->delimiter(',');
   cmd->add_option("--plan-off", a.plan_off,
                   "Switch RenderPlan skips off to measure them: shadow-rays, back-lights, "
                   "reflection, refraction, brute-force, or all (comma-separated)");
@@ -152,6 +158,12 @@ int run_render(const RenderArgs& a) {
                      std::to_string(kMaxImagePixels));
   if (a.spp > 0) scene.settings.spp = a.spp;
   if (a.aa == "none") scene.settings.spp = 1;
+  if (!a.error_color.empty()) {
+    for (float c : a.error_color)
+      if (!std::isfinite(c) || c < 0.f)
+        throw InputError("--error-color: expected three finite non-negative numbers");
+    scene.settings.error_color = Color(a.error_color[0], a.error_color[1], a.error_color[2]);
+  }
   if (a.reference) {
     scene.settings.spp = kReferenceSpp;
     scene.settings.max_depth = kReferenceDepth;
@@ -179,6 +191,14 @@ int run_render(const RenderArgs& a) {
   options.progress = [&bar](int done, int total) { bar.update(done, total); };
   RenderResult result = render(scene, options);
   bar.finish();
+  if (result.nonfinite_pixels > 0) {
+    const Color e = scene.settings.error_color;
+    std::fprintf(stderr,
+                 "warning: %llu pixel(s) had NaN or infinite radiance (first at x=%d, y=%d); "
+                 "written as the error colour [%g, %g, %g]\n",
+                 static_cast<unsigned long long>(result.nonfinite_pixels), result.first_nonfinite_x,
+                 result.first_nonfinite_y, double(e.r), double(e.g), double(e.b));
+  }
 
   ImageMetadata meta;
   meta.software = version_string();

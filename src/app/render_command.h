@@ -29,6 +29,7 @@ struct RenderArgs {
   double aa_threshold = 0.3;
   int aa_depth = 3;
   bool reference = false;
+  std::vector<float> error_color;  ///< R,G,B for NaN/Inf pixels; empty: the scene's
   std::string plan_off;  ///< RenderPlan skips switched off, comma-separated, or "all" ///<
                          ///< NUMERICS.md 2.1's reference settings
   std::string numerics = "robust";  ///< robust | rtg6 | textbook (NUMERICS.md baselines)

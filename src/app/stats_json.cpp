@@ -84,6 +84,12 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
                      {"planes", scene.geometry.plane_point.size()},
                      {"unbounded_quadrics", scene.geometry.open_quadrics.size()}};
   j["lights"] = scene.lights.size();
+  j["nonfinite"] = {
+      {"pixels", r.nonfinite_pixels},
+      {"first", r.nonfinite_pixels ? json::array({r.first_nonfinite_x, r.first_nonfinite_y})
+                                   : json(nullptr)},
+      {"written_as",
+       {scene.settings.error_color.r, scene.settings.error_color.g, scene.settings.error_color.b}}};
   return j.dump(2) + "\n";
 }
 

@@ -75,7 +75,9 @@ std::string RenderPlan::describe() const {
   auto line = [&](Skip s, bool applies, const std::string& what) {
     char head[48];
     std::snprintf(head, sizeof head, "  %-12s %-16s ", kSkipNames[size_t(s)],
-                  !switches.on(s) ? "off (measuring)" : applies ? "applies" : "not applicable");
+                  !switches.on(s) ? "off (measuring)"
+                  : applies       ? "applies"
+                                  : "not applicable");
     o << head << what << "\n";
   };
   line(Skip::kShadowRays, !shadow_rays,

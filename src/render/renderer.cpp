@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 
 namespace whitted {
 
@@ -40,6 +41,33 @@ float sample_spread(const Scene& scene, int samples_per_pixel) {
   return scene.camera.ortho_height / rows * per_sample;
 }
 
+/// Non-finite pixels of one tile or row: counted, the first one kept, and the
+/// pixel replaced, so NaN never reaches the film silently (merged in order,
+/// the result does not depend on the thread count).
+struct NonFinite {
+  uint64_t count = 0;
+  uint64_t first = UINT64_MAX;  ///< row-major pixel index
+  Color checked(Color c, uint64_t pixel, Color error_color) {
+    if (is_finite(c)) [[likely]]
+      return c;
+    ++count;
+    first = std::min(first, pixel);
+    return error_color;
+  }
+};
+
+void merge(const std::vector<NonFinite>& parts, int width, RenderResult& result) {
+  uint64_t first = UINT64_MAX;
+  for (const NonFinite& p : parts) {
+    result.nonfinite_pixels += p.count;
+    first = std::min(first, p.first);
+  }
+  if (first != UINT64_MAX) {
+    result.first_nonfinite_x = static_cast<int>(first % static_cast<uint64_t>(width));
+    result.first_nonfinite_y = static_cast<int>(first / static_cast<uint64_t>(width));
+  }
+}
+
 template <bool kCount>
 void render_tiles(const Scene& scene, const RenderOptions& options,
                   const SceneIntersector& intersector, const TextureSampler* textures,
@@ -54,6 +82,7 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
   const float aspect = static_cast<float>(w) / static_cast<float>(h);
   const float inv_spp = 1.f / static_cast<float>(sampler.spp());
   std::vector<RayCounters> tile_counters(static_cast<size_t>(tiles));
+  std::vector<NonFinite> tile_nonfinite(static_cast<size_t>(tiles));
   if (kCount) result.cost.assign(static_cast<size_t>(w) * h, 0.f);
   std::atomic<int> done{0};
   tbb::parallel_for(
@@ -72,7 +101,9 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
                 Ray ray = scene.camera.generate((x + off.x) / w, (y + off.y) / h, aspect);
                 sum += integrator.trace_camera(ray, ctx);
               }
-              result.film.set(x, y, sum * inv_spp);
+              result.film.set(x, y,
+                              tile_nonfinite[static_cast<size_t>(tile)].checked(
+                                  sum * inv_spp, pixel, scene.settings.error_color));
               counters += ctx.counters;
               if (kCount) result.cost[pixel] = static_cast<float>(ctx.cost.cost()) * inv_spp;
             }
@@ -82,6 +113,7 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
         }
       });
   for (const RayCounters& c : tile_counters) result.counters += c;
+  merge(tile_nonfinite, w, result);
 }
 
 /// Adaptive supersampling (adaptive_sampler.h) and, at depth 0, the SPD's
@@ -100,6 +132,7 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
   std::vector<Color> corners(cw * (static_cast<size_t>(h) + 1));
   std::vector<float> corner_cost(kCount ? corners.size() : 0);
   std::vector<RayCounters> row_counters(static_cast<size_t>(2 * h) + 1);
+  std::vector<NonFinite> row_nonfinite(static_cast<size_t>(h));
   const int depth = std::clamp(options.adaptive.depth, 0, kMaxAaDepth);
   std::atomic<int> done{0};
   const int steps = depth > 0 ? 2 * h + 1 : h + 1;  // progress: corner rows, then pixel rows
@@ -135,7 +168,9 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
                                               static_cast<float>((y + j * step) / h), aspect);
                                           return integrator.trace_camera(ray, ctx);
                                         });
-        result.film.set(x, y, c);
+        result.film.set(x, y,
+                        row_nonfinite[static_cast<size_t>(y)].checked(
+                            c, static_cast<uint64_t>(y) * w + x, scene.settings.error_color));
         counters += ctx.counters;
         if (kCount)
           result.cost[static_cast<size_t>(y) * w + x] =
@@ -149,17 +184,20 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
     }
   });
   for (const RayCounters& c : row_counters) result.counters += c;
+  merge(row_nonfinite, w, result);
 }
 
 }  // namespace
 
 RenderResult render(const Scene& scene, const RenderOptions& options) {
   const int w = scene.image.width, h = scene.image.height;
-  RenderResult result{Film(w, h), {},
-                      {},         make_plan(scene, options.accel, options.plan),
-                      options.aa, options.adaptive,
-                      {},         0.0,
-                      0.0};
+  RenderResult result{.film = Film(w, h),
+                      .cost = {},
+                      .counters = {},
+                      .plan = make_plan(scene, options.accel, options.plan),
+                      .aa = options.aa,
+                      .adaptive = options.adaptive,
+                      .accel = {}};
   result.adaptive.depth = std::clamp(result.adaptive.depth, 0, kMaxAaDepth);
 
   // Textures are opened only for scenes that use them, before any work is done.

@@ -45,6 +45,10 @@ struct RenderResult {
   RenderOptions::Aa aa = RenderOptions::Aa::kUniform;  ///< the sampling used
   AdaptiveAa adaptive;                                 ///< its settings, when adaptive
   AccelStats accel;
+  /// Pixels whose radiance came out NaN or infinite (written as the scene's
+  /// error colour instead), and the first of them in row-major order.
+  uint64_t nonfinite_pixels = 0;
+  int first_nonfinite_x = -1, first_nonfinite_y = -1;
   double build_s = 0.0;
   double render_s = 0.0;
 };

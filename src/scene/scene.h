@@ -20,6 +20,9 @@ struct RenderSettings {
   Color background{0.f};
   Color ambient{0.f};
   bool transmissive_shadows = false;
+  /// Written instead of a pixel whose radiance came out NaN or infinite (counted
+  /// and reported, never silent): magenta, which no lit scene produces by accident.
+  Color error_color{1.f, 0.f, 1.f};
   /// The SPD's ray tree (../shared/scenes/spd/README.md): a transmitting surface
   /// also spawns a reflection ray, even of zero weight. Set by --spd-sampling so
   /// ray counts compare with the SPD table; it changes no pixel.

@@ -108,9 +108,9 @@ class JsonSceneLoader {
   }
 
   void render(const Json& j, const Ptr& p) {
-    r_.expect_object(
-        j, p,
-        {"max_depth", "min_contribution", "spp", "background", "ambient", "transmissive_shadows"});
+    r_.expect_object(j, p,
+                     {"max_depth", "min_contribution", "spp", "background", "ambient",
+                      "transmissive_shadows", "error_color"});
     RenderSettings& s = b_.scene().settings;
     if (const Json* v = JsonReader::find(j, "max_depth"))
       s.max_depth = static_cast<int>(r_.integer(*v, p + "/max_depth", 0, kMaxDepth));
@@ -123,6 +123,8 @@ class JsonSceneLoader {
     if (const Json* v = JsonReader::find(j, "ambient")) s.ambient = r_.color(*v, p + "/ambient");
     if (const Json* v = JsonReader::find(j, "transmissive_shadows"))
       s.transmissive_shadows = r_.boolean(*v, p + "/transmissive_shadows");
+    if (const Json* v = JsonReader::find(j, "error_color"))
+      s.error_color = r_.color(*v, p + "/error_color");
   }
 
   // ---- materials and lights -----------------------------------------------
