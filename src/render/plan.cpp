@@ -64,8 +64,7 @@ RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
   if (switches.on(Skip::kBruteForce) && g.bounded_count() < kMinPrimitivesForStructure &&
       requested_accel != ListAccel::kName) {
     plan.accel = ListAccel::kName;
-    plan.accel_reason = "fewer than " + std::to_string(kMinPrimitivesForStructure) +
-                        " bounded primitives: brute force is cheapest";
+    plan.accel_reason = "no bounded primitive: nothing for a structure to hold";
   }
   return plan;
 }

@@ -17,7 +17,7 @@ enum class Skip : uint8_t {
   kReflection,  ///< no reflection ray of zero weight; off: one at every hit below max depth
   kRefraction,  ///< no refraction, medium tracking or Fresnel without transmission; off:
                 ///< the whole refraction path and a refraction ray at every hit
-  kBruteForce,  ///< brute force below kMinPrimitivesForStructure; off: the structure asked for
+  kBruteForce,  ///< no structure below kMinPrimitivesForStructure; off: the one asked for
   kCount,
 };
 
@@ -52,8 +52,12 @@ struct RenderPlan {
   std::string describe() const;
 };
 
-/// Below this many bounded primitives a structure costs more than it saves.
-inline constexpr uint32_t kMinPrimitivesForStructure = 4;
+/// Below this many bounded primitives no structure is built. Measured
+/// (bench/plan-skips.sh, docs/performance.md): with 1-3 spheres brute force is
+/// 14-41 % slower than the BVH when they cover part of the view (the root box
+/// turns background rays away with one slab test) and 3-5 % faster only when
+/// they fill it, so only a scene with nothing bounded goes without one.
+inline constexpr uint32_t kMinPrimitivesForStructure = 1;
 
 RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
                      const PlanSwitches& switches = {});

@@ -70,12 +70,19 @@ TEST(RenderPlan, EachSkipChangesTheWorkButNoPixel) {
   EXPECT_GT(all.counters.total(), reflection.counters.total());
 }
 
-TEST(RenderPlan, BruteForceBelowAFewPrimitivesAndNoShadowRaysWithoutLights) {
+TEST(RenderPlan, NoStructureWithoutBoundedPrimitivesAndNoShadowRaysWithoutLights) {
+  // Measured: a structure beats brute force from one small primitive up, so
+  // only a scene of planes goes without one.
   const Scene few = test::load_scene_text(diffuse_spheres(3));
-  const RenderResult on = render_with(few, "");
+  EXPECT_EQ(render_with(test::load_scene_text(diffuse_spheres(1)), "").plan.accel, "bvh");
+  std::string planes = kDiffuseSpheres;
+  planes.replace(planes.find("%s"), 2,
+                 R"({"type": "plane", "point": [0,-1,0], "normal": [0,1,0], "material": "a"})");
+  const Scene flat = test::load_scene_text(planes);
+  const RenderResult on = render_with(flat, "");
   EXPECT_EQ(on.plan.accel, "list");
   EXPECT_FALSE(on.plan.accel_reason.empty());
-  const RenderResult off = render_with(few, "brute-force");
+  const RenderResult off = render_with(flat, "brute-force");
   EXPECT_EQ(off.plan.accel, "bvh");
   EXPECT_EQ(off.film.rgb, on.film.rgb);
 
