@@ -30,6 +30,8 @@ def load(paths):
         if merged is None:
             merged = doc
         else:
+            if doc.get("software") and doc["software"] not in merged["software"]:
+                merged["software"] += " + " + doc["software"]
             rerun = {t["id"] for t in doc["tests"]}
             merged["tests"] = [t for t in merged["tests"] if t["id"] not in rerun] + doc["tests"]
             merged["rows"] = [r for r in merged["rows"] if r["test"] not in rerun] + doc["rows"]
