@@ -8,6 +8,7 @@ add_executable(whitted_tests
   accel/structure_edge_cases_test.cpp
   app/lab_commands_test.cpp
   app/app_test.cpp
+  app/bad_corpus_test.cpp
   app/regress_test.cpp
   core/aabb_test.cpp
   geometry/quadric_test.cpp

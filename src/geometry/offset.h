@@ -60,8 +60,7 @@ inline float spawn_tmin(Numerics numerics) {
   return numerics == Numerics::kTextbook ? kTextbookEpsilon : 0.f;
 }
 
-inline Ray spawn_ray(Numerics numerics, Vec3 p, Vec3 err, Vec3 n, Vec3 w,
-                     float tmax = kInfinity) {
+inline Ray spawn_ray(Numerics numerics, Vec3 p, Vec3 err, Vec3 n, Vec3 w, float tmax = kInfinity) {
   return {spawn_origin(numerics, p, err, n, w), w, spawn_tmin(numerics), tmax};
 }
 

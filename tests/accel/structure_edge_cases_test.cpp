@@ -167,7 +167,7 @@ namespace {
 // got the finite box of its other two and entered every structure (N17 found it).
 TEST(DegenerateTriangles, AreLeftOutOfEveryStructure) {
   Geometry g;
-  g.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(NAN, 0, 0),
+  g.positions = {Vec3(0, 0, 0),        Vec3(1, 0, 0),     Vec3(0, 1, 0),   Vec3(NAN, 0, 0),
                  Vec3(0, INFINITY, 0), Vec3(2e18f, 0, 0), Vec3(0.5f, 0, 0)};
   g.tri_indices = {{0, 1, 2}, {0, 1, 3}, {3, 1, 2}, {0, 4, 2}, {0, 5, 2}, {0, 6, 1}, {0, 0, 2}};
   g.tri_material.assign(g.tri_indices.size(), 0);

@@ -100,6 +100,10 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   if (!reader.Warning().empty()) {
     std::string w = reader.Warning();
     while (!w.empty() && w.back() == '\n') w.pop_back();
+    // tinyobjloader drops a face of fewer than 3 vertices with a warning;
+    // DESIGN.md 4.4 makes it an error.
+    if (w.find("Degenerated face") != std::string::npos)
+      throw InputError(path + ": a face with fewer than 3 vertices (expected 3 or more)");
     builder.scene().warnings.add(path + ": " + w);
   }
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
@@ -221,6 +225,8 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
       offset += fv;
     }
   }
+  if (faces.empty())
+    throw InputError(path + ": no faces (expected at least one 'f' line of 3 or more vertices)");
   builder.add_mesh(positions, faces, normals, uvs, face_material);
 }
 
