@@ -19,6 +19,7 @@ add_executable(whitted_tests
   lab/oracle_test.cpp
   lab/sweep_test.cpp
   image/flip_test.cpp
+  image/metrics_test.cpp
   image/image_io_test.cpp
   render/optics_test.cpp
   render/medium_stack_test.cpp
