@@ -559,6 +559,7 @@ class JsonSceneLoader {
         r_.fail(p, "a mesh takes either 'file' or inline positions/indices, not both");
       std::string name = r_.string(*file, p + "/file");
       std::string resolved = resolve_relative(path_, name);
+      require_file(resolved, p + "/file");
       std::optional<uint32_t> m;
       if (JsonReader::find(o, "material")) m = material_ref(o, p);
       const std::string ext = file_extension(resolved);
@@ -602,7 +603,7 @@ class JsonSceneLoader {
     if (const Json* uj = JsonReader::find(o, "uvs")) {
       r_.expect_array(*uj, p + "/uvs");
       if (uj->size() != 2 * nv) r_.fail(p + "/uvs", "expected one u,v pair per position");
-      uvs.resize(nv);
+      uvs = std::vector<Vec2>(nv, Vec2(0.f));
       for (size_t i = 0; i < nv; ++i)
         for (int k = 0; k < 2; ++k)
           uvs[i][k] = static_cast<float>(
@@ -611,12 +612,21 @@ class JsonSceneLoader {
     add_mesh_data(pos, std::move(idx), std::move(normals), xf, material_ref(o, p), uvs);
   }
 
+  /// A referenced file that is missing is this scene's error, at its pointer
+  /// (the loaders would name only the missing file).
+  void require_file(const std::string& resolved, const Ptr& p) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(resolved, ec))
+      r_.fail(p, "cannot open '" + resolved + "' (no such file)");
+  }
+
   void include(const Json& o, const Ptr& p, const DMat4& parent) {
     r_.expect_object(o, p, {"type", "file", "transform"});
     const Json* file = JsonReader::find(o, "file");
     if (!file) r_.fail(p, "missing required key 'file'");
     const std::string resolved = resolve_relative(path_, r_.string(*file, p + "/file"));
     const DMat4 xf = transform(o, p, parent);
+    require_file(resolved, p + "/file");
     const std::string ext = file_extension(resolved);
     std::error_code ec;
     std::string canonical = std::filesystem::weakly_canonical(resolved, ec).string();
