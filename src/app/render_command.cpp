@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "image/heatmap.h"
 #include "image/image_io.h"
+#include "render/reference.h"
 #include "scene/io/load.h"
 #include "scene/limits.h"
 
@@ -19,10 +20,6 @@
 namespace whitted {
 
 namespace {
-
-// NUMERICS.md 2.1's reference: 16 x 16 stratified samples, depth 32, no cutoff.
-constexpr int kReferenceSpp = 256;
-constexpr int kReferenceDepth = 32;
 
 /// "dir/out.exr" + ".cost.png" -> "dir/out.cost.png".
 std::string sibling(const std::string& output, const std::string& suffix) {
@@ -164,11 +161,7 @@ int run_render(const RenderArgs& a) {
         throw InputError("--error-color: expected three finite non-negative numbers");
     scene.settings.error_color = Color(a.error_color[0], a.error_color[1], a.error_color[2]);
   }
-  if (a.reference) {
-    scene.settings.spp = kReferenceSpp;
-    scene.settings.max_depth = kReferenceDepth;
-    scene.settings.min_contribution = 0.f;
-  }
+  if (a.reference) use_reference_settings(scene);
   scene.geometry.numerics = parse_numerics(a.numerics).value_or(Numerics::kRobust);
   if (a.spd_sampling) scene.settings.spd_ray_tree = true;
   if (a.max_depth >= 0) scene.settings.max_depth = a.max_depth;

@@ -7,6 +7,7 @@
 #include "image/image_io.h"
 #include "image/plot.h"
 #include "lab/sweep.h"
+#include "render/reference.h"
 #include "scene/io/load.h"
 #include "scene/limits.h"
 
@@ -88,8 +89,8 @@ int run_sweep(const SweepArgs& a) {
       meta.software = version_string();
       meta.command_line = a.command_line;
       meta.scene = a.scene;
-      meta.spp = 256;
-      meta.max_depth = 32;
+      meta.spp = kReferenceSpp;
+      meta.max_depth = kReferenceDepth;
       write_image(a.save_reference, film, meta);
     }
   }

@@ -2,6 +2,7 @@
 
 #include "accel/accelerator.h"
 #include "core/error.h"
+#include "render/reference.h"
 #include "render/renderer.h"
 
 #include <algorithm>
@@ -208,10 +209,7 @@ Scene scene_for(const Scene& base, const SweepSetting& s) {
 
 std::vector<float> render_reference(const Scene& base, int threads) {
   Scene scene = base;
-  scene.settings.spp = 256;
-  scene.settings.max_depth = 32;
-  scene.settings.min_contribution = 0.f;
-  scene.geometry.numerics = Numerics::kRobust;
+  use_reference_settings(scene);
   RenderOptions o;
   o.threads = threads;
   return render(scene, o).film.rgb;
