@@ -97,7 +97,7 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   return cmd;
 }
 
-int run_render(const RenderArgs& a) {
+RenderJob prepare_render(const RenderArgs& a) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   if (!is_supported_output(a.output))
@@ -167,10 +167,10 @@ int run_render(const RenderArgs& a) {
   if (a.max_depth >= 0) scene.settings.max_depth = a.max_depth;
   if (a.min_contribution >= 0)
     scene.settings.min_contribution = static_cast<float>(a.min_contribution);
-  const double load_s = std::chrono::duration<double>(clock::now() - t_start).count();
 
-  ProgressBar bar("rendering", !a.quiet);
-  RenderOptions options;
+  RenderJob job;
+  job.load_s = std::chrono::duration<double>(clock::now() - t_start).count();
+  RenderOptions& options = job.options;
   options.accel = a.accel;
   options.accel_options = accel_options;
   options.cost = cost;
@@ -181,6 +181,20 @@ int run_render(const RenderArgs& a) {
   options.plan = plan_switches;
   options.threads = a.threads;
   options.seed = a.seed;
+  job.scene = std::move(scene);
+  return job;
+}
+
+int run_render(const RenderArgs& a) {
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  RenderJob job = prepare_render(a);
+  const Scene& scene = job.scene;
+  RenderOptions& options = job.options;
+  const bool cost = options.cost;
+  const double load_s = job.load_s;
+
+  ProgressBar bar("rendering", !a.quiet);
   options.progress = [&bar](int done, int total) { bar.update(done, total); };
   RenderResult result = render(scene, options);
   bar.finish();

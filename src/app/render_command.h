@@ -1,6 +1,9 @@
 #pragma once
 // `whitted render SCENE -o OUT [options]`.
 
+#include "render/renderer.h"
+#include "scene/scene.h"
+
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -38,6 +41,17 @@ struct RenderArgs {
 
 /// Declares the subcommand's options, filling `args` when parsed.
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args);
+
+/// A render validated and ready: the scene loaded with every override applied.
+struct RenderJob {
+  Scene scene;
+  RenderOptions options;
+  double load_s = 0.0;
+};
+
+/// Checks the options, loads the scene and applies the overrides; renders and
+/// writes nothing. Throws InputError for anything the user must change.
+RenderJob prepare_render(const RenderArgs& args);
 
 /// Runs it; returns the exit code (throws InputError / OutputError for the caller to map).
 int run_render(const RenderArgs& args);
