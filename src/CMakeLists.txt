@@ -17,6 +17,7 @@ add_library(whitted_core STATIC
   app/check_command.cpp
   app/diff_command.cpp
   app/info_command.cpp
+  app/interrupt.cpp
   app/progress.cpp
   app/regress_command.cpp
   app/render_command.cpp
@@ -42,6 +43,7 @@ add_library(whitted_core STATIC
   lab/regress_report.cpp
   lab/sweep.cpp
   render/optics.cpp
+  render/fingerprint.cpp
   render/plan.cpp
   render/renderer.cpp
   render/texture_sampler.cpp

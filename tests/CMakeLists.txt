@@ -9,6 +9,7 @@ add_executable(whitted_tests
   app/lab_commands_test.cpp
   app/app_test.cpp
   app/bad_corpus_test.cpp
+  app/interrupt_test.cpp
   app/regress_test.cpp
   core/aabb_test.cpp
   geometry/quadric_test.cpp
@@ -27,6 +28,7 @@ add_executable(whitted_tests
   render/nonfinite_test.cpp
   render/plan_test.cpp
   render/render_test.cpp
+  render/resume_test.cpp
   render/sampler_test.cpp
   render/spd_sampling_test.cpp
   render/texture_test.cpp

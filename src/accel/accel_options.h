@@ -28,6 +28,13 @@ class AccelOptions {
   bool get_bool(const std::string& accel, const std::string& key, bool fallback) const;
 
   /// Throws InputError naming any option addressed to `accel` that no getter read.
+  /// Every setting as "name.key=value", sorted, comma-separated.
+  std::string describe() const {
+    std::string out;
+    for (const auto& [k, v] : values_) out += (out.empty() ? "" : ",") + k + "=" + v;
+    return out;
+  }
+
   void reject_unread(const std::string& accel) const;
   /// Throws InputError naming any option addressed to a structure not in `known`.
   void reject_unknown_structures(const std::set<std::string>& known) const;

@@ -1,18 +1,28 @@
 #include "app/progress.h"
 
 #include <unistd.h>
+#include <algorithm>
 #include <cstdio>
 
 namespace whitted {
 
-ProgressBar::ProgressBar(std::string title, bool enabled)
+ProgressBar::ProgressBar(std::string title, Style style)
     : title_(std::move(title)),
-      enabled_(enabled && ::isatty(STDERR_FILENO)),
+      style_(style == Style::kBar && !::isatty(STDERR_FILENO) ? Style::kNone : style),
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
 void ProgressBar::update(int done, int total) {
-  if (!enabled_) return;
+  if (style_ == Style::kNone) return;
+  if (style_ == Style::kLines) {
+    std::lock_guard lock(mutex_);
+    const int percent = total > 0 ? static_cast<int>(int64_t{done} * 100 / total) : 100;
+    if (percent <= last_percent_ && done != 1) return;
+    last_percent_ = std::max(percent, last_percent_);
+    std::fprintf(stderr, "%s: %d/%d\n", title_.c_str(), done, total);
+    std::fflush(stderr);
+    return;
+  }
   std::unique_lock lock(mutex_, std::try_to_lock);
   if (!lock.owns_lock()) return;
   auto now = std::chrono::steady_clock::now();
@@ -31,7 +41,7 @@ void ProgressBar::update(int done, int total) {
 }
 
 void ProgressBar::finish() {
-  if (!enabled_ || !drawn_) return;
+  if (style_ != Style::kBar || !drawn_) return;
   std::fprintf(stderr, "\r%*s\r", 80, "");
   std::fflush(stderr);
 }

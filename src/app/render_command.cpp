@@ -2,15 +2,18 @@
 
 #include "accel/accelerator.h"
 #include "app/app.h"
+#include "app/interrupt.h"
 #include "app/progress.h"
 #include "app/stats_json.h"
 #include "core/error.h"
 #include "image/heatmap.h"
 #include "image/image_io.h"
+#include "render/fingerprint.h"
 #include "render/reference.h"
 #include "scene/io/load.h"
 #include "scene/limits.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,7 +30,22 @@ std::string sibling(const std::string& output, const std::string& suffix) {
   return (p.parent_path() / (p.stem().string() + suffix)).string();
 }
 
+/// The command line as recorded in the image: without --partial and --resume,
+/// which change no pixel, so a resumed render writes the same bytes as one
+/// never interrupted.
+std::string recorded_command_line(const std::string& command_line) {
+  std::stringstream in(command_line);
+  std::string word, out;
+  while (in >> word)
+    if (word != "--partial" && word != "--resume") out += (out.empty() ? "" : " ") + word;
+  return out;
+}
+
 }  // namespace
+
+std::string partial_path(const std::string& output) {
+  return sibling(output, ".partial.exr");
+}
 
 CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   CLI::App* cmd =
@@ -94,6 +112,17 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
       ->check(CLI::IsMember({"robust", "rtg6", "textbook"}))
       ->default_val(a.numerics);
   cmd->add_flag("-q,--quiet", a.quiet, "No progress bar and no summary line");
+  cmd->add_option("--progress", a.progress,
+                  "Progress on stderr: bar (on a terminal), lines ('rendering: 12/300' per "
+                  "percent, for scripts) or none")
+      ->check(CLI::IsMember({"bar", "lines", "none"}))
+      ->default_val(a.progress);
+  cmd->add_flag("--partial", a.partial,
+                "On SIGINT/SIGTERM, write the finished tiles to OUT's partial image "
+                "(out.partial.exr) before exiting 130/143");
+  cmd->add_flag("--resume", a.resume,
+                "Continue the render of OUT's partial image (same scene and options, checked "
+                "by fingerprint); writes OUT and removes the partial image");
   return cmd;
 }
 
@@ -188,16 +217,61 @@ RenderJob prepare_render(const RenderArgs& a) {
 int run_render(const RenderArgs& a) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
+  const InterruptGuard interrupts;  // a signal while loading stops before the first tile
   RenderJob job = prepare_render(a);
   const Scene& scene = job.scene;
   RenderOptions& options = job.options;
   const bool cost = options.cost;
   const double load_s = job.load_s;
 
-  ProgressBar bar("rendering", !a.quiet);
+  if ((a.partial || a.resume) && cost)
+    throw InputError(
+        "--partial/--resume: not with --aov cost (the partial image keeps colour only)");
+  const std::string partial = partial_path(a.output);
+  const std::string fingerprint = fingerprint_hex(render_fingerprint(scene, options));
+  PartialImage resumed;
+  if (a.resume) {
+    std::error_code ec;
+    if (!std::filesystem::exists(partial, ec))
+      throw InputError("--resume: no partial image '" + partial +
+                       "' (an interrupted render with --partial writes it)");
+    resumed = read_partial_image(partial);
+    if (resumed.fingerprint != fingerprint || resumed.film.width != scene.image.width ||
+        resumed.film.height != scene.image.height)
+      throw InputError(partial +
+                       ": is the partial image of a different scene or different "
+                       "options (fingerprint " +
+                       resumed.fingerprint + ", this render " + fingerprint +
+                       "); render without --resume");
+    options.resume_film = &resumed.film;
+    options.resume_done = &resumed.done;
+  }
+
+  ProgressBar bar("rendering", a.quiet || a.progress == "none" ? ProgressBar::Style::kNone
+                               : a.progress == "lines"         ? ProgressBar::Style::kLines
+                                                               : ProgressBar::Style::kBar);
   options.progress = [&bar](int done, int total) { bar.update(done, total); };
+  options.stop = &interrupts.requested();
   RenderResult result = render(scene, options);
   bar.finish();
+  if (result.stopped) {
+    const size_t finished =
+        static_cast<size_t>(std::count(result.done.begin(), result.done.end(), uint8_t{1}));
+    if (a.partial || a.resume) {
+      write_partial_image(partial, {result.film, result.done, fingerprint, a.output});
+      std::fprintf(stderr,
+                   "whitted: interrupted (signal %d): %zu of %zu pixels finished, kept in %s; "
+                   "continue with --resume. %s was not written.\n",
+                   interrupts.signal(), finished, result.done.size(), partial.c_str(),
+                   a.output.c_str());
+    } else {
+      std::fprintf(stderr,
+                   "whitted: interrupted (signal %d): %zu of %zu pixels finished; nothing "
+                   "written (--partial keeps them)\n",
+                   interrupts.signal(), finished, result.done.size());
+    }
+    return interrupts.exit_code();
+  }
   if (result.nonfinite_pixels > 0) {
     const Color e = scene.settings.error_color;
     std::fprintf(stderr,
@@ -209,7 +283,7 @@ int run_render(const RenderArgs& a) {
 
   ImageMetadata meta;
   meta.software = version_string();
-  meta.command_line = a.command_line;
+  meta.command_line = recorded_command_line(a.command_line);
   meta.scene = a.scene;
   meta.accelerator = result.plan.accel;
   meta.camera = scene.camera.type == CameraType::kPerspective ? "perspective" : "orthographic";
@@ -240,6 +314,10 @@ int run_render(const RenderArgs& a) {
     }
   }
   write_image(a.output, result.film, meta, aovs);
+  if (a.partial || a.resume) {
+    std::error_code ec;
+    std::filesystem::remove(partial, ec);  // finished: the partial image is obsolete
+  }
 
   RenderTimes times{load_s, result.build_s, result.render_s,
                     std::chrono::duration<double>(clock::now() - t_start).count()};

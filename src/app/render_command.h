@@ -27,6 +27,9 @@ struct RenderArgs {
   int threads = 0;
   uint64_t seed = 0;
   bool quiet = false;
+  std::string progress = "bar";  ///< bar | lines | none
+  bool partial = false;          ///< on SIGINT/SIGTERM keep the finished pixels (partial_path)
+  bool resume = false;           ///< continue from partial_path(output)
   bool spd_sampling = false;
   std::string aa;  ///< none | uniform | adaptive; empty: uniform at the scene's spp
   double aa_threshold = 0.3;
@@ -38,6 +41,10 @@ struct RenderArgs {
   std::string numerics = "robust";  ///< robust | rtg6 | textbook (NUMERICS.md baselines)
   std::string command_line;
 };
+
+/// Where an interrupted render of `output` keeps its finished pixels:
+/// "dir/out.png" -> "dir/out.partial.exr".
+std::string partial_path(const std::string& output);
 
 /// Declares the subcommand's options, filling `args` when parsed.
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args);

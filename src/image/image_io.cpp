@@ -131,6 +131,50 @@ void write_raw_image(const std::string& path, int width, int height, int channel
   });
 }
 
+void write_partial_image(const std::string& path, const PartialImage& partial) {
+  if (lower_extension(path) != ".exr") throw OutputError(path + ": a partial image is an EXR file");
+  const Film& film = partial.film;
+  OIIO::ImageSpec spec(film.width, film.height, 4, OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"R", "G", "B", "whitted.done"};
+  spec.attribute("compression", "zip");
+  spec.attribute("whitted:partial", 1);
+  spec.attribute("whitted:fingerprint", partial.fingerprint);
+  spec.attribute("whitted:output", partial.output);
+  const size_t n = static_cast<size_t>(film.width) * film.height;
+  std::vector<float> pixels(n * 4, 0.f);
+  for (size_t i = 0; i < n; ++i) {
+    if (!partial.done[i]) continue;
+    for (int c = 0; c < 3; ++c) pixels[i * 4 + c] = film.rgb[i * 3 + c];
+    pixels[i * 4 + 3] = 1.f;
+  }
+  write_through_temporary(path, spec, [&](OIIO::ImageOutput& out) {
+    return out.write_image(OIIO::TypeDesc::FLOAT, pixels.data());
+  });
+}
+
+PartialImage read_partial_image(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path + ": cannot read the partial image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.get_int_attribute("whitted:partial") != 1 || spec.nchannels != 4 ||
+      spec.channelnames[3] != "whitted.done")
+    throw InputError(path + ": not a partial image written by whitted render --partial");
+  PartialImage p;
+  p.fingerprint = spec.get_string_attribute("whitted:fingerprint");
+  p.output = spec.get_string_attribute("whitted:output");
+  p.film = Film(spec.width, spec.height);
+  const size_t n = static_cast<size_t>(spec.width) * spec.height;
+  std::vector<float> pixels(n * 4);
+  if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, pixels.data()))
+    throw InputError(path + ": cannot read the partial image: " + in->geterror());
+  p.done.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    p.done[i] = pixels[i * 4 + 3] == 1.f;
+    for (int c = 0; c < 3; ++c) p.film.rgb[i * 3 + c] = p.done[i] ? pixels[i * 4 + c] : 0.f;
+  }
+  return p;
+}
+
 ImageData read_image(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());

@@ -60,6 +60,23 @@ struct ImageData {
 /// Reads any image OpenImageIO can. Throws InputError naming the file.
 ImageData read_image(const std::string& path);
 
+/// An interrupted render's finished pixels, for --resume: float RGB (exact,
+/// lossless) and a "done" channel, with the render's fingerprint and the image it
+/// is for in the header. Unfinished pixels are written as 0.
+struct PartialImage {
+  Film film{0, 0};
+  std::vector<uint8_t> done;  ///< per pixel, row-major
+  std::string fingerprint;    ///< render_fingerprint() as hex
+  std::string output;         ///< the image the render was writing
+};
+
+/// Writes it as an EXR (through a temporary file, like every image).
+void write_partial_image(const std::string& path, const PartialImage& partial);
+
+/// Reads one written by write_partial_image; throws InputError naming the
+/// file when it is not one.
+PartialImage read_partial_image(const std::string& path);
+
 /// sRGB transfer function (IEC 61966-2-1) of a linear value clamped to [0, 1].
 float linear_to_srgb(float v);
 

@@ -68,6 +68,36 @@ void merge(const std::vector<NonFinite>& parts, int width, RenderResult& result)
   }
 }
 
+bool stop_requested(const RenderOptions& options) {
+  return options.stop && options.stop->load(std::memory_order_relaxed);
+}
+
+/// Pixels [x0, x1) x [y0, y1) all finished in the render being resumed.
+bool resumed(const RenderOptions& options, int w, int x0, int x1, int y0, int y1) {
+  if (!options.resume_done) return false;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      if (!(*options.resume_done)[static_cast<size_t>(y) * w + x]) return false;
+  return true;
+}
+
+/// Takes a resumed rectangle's pixels as they were and marks them done.
+void copy_resumed(const RenderOptions& options, int x0, int x1, int y0, int y1,
+                  RenderResult& result) {
+  const int w = result.film.width;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      result.film.set(x, y, options.resume_film->at(x, y));
+      result.done[static_cast<size_t>(y) * w + x] = 1;
+    }
+}
+
+void mark_done(int w, int x0, int x1, int y0, int y1, RenderResult& result) {
+  for (int y = y0; y < y1; ++y)
+    std::fill_n(result.done.begin() + static_cast<ptrdiff_t>(static_cast<size_t>(y) * w + x0),
+                x1 - x0, uint8_t{1});
+}
+
 template <bool kCount>
 void render_tiles(const Scene& scene, const RenderOptions& options,
                   const SceneIntersector& intersector, const TextureSampler* textures,
@@ -89,10 +119,20 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
       tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
         set_denormal_modes();
         for (int tile = range.begin(); tile != range.end(); ++tile) {
+          if (stop_requested(options)) return;
           RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
           const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
-          for (int y = y0; y < std::min(y0 + ts, h); ++y) {
-            for (int x = x0; x < std::min(x0 + ts, w); ++x) {
+          const int x1 = std::min(x0 + ts, w), y1 = std::min(y0 + ts, h);
+          if (resumed(options, w, x0, x1, y0, y1)) {
+            copy_resumed(options, x0, x1, y0, y1, result);
+            int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
+            if (options.progress) options.progress(finished, tiles);
+            continue;
+          }
+          bool abandoned = false;
+          for (int y = y0; y < y1 && !abandoned; ++y) {
+            abandoned = stop_requested(options);
+            for (int x = x0; x < x1 && !abandoned; ++x) {
               const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
               TraceContext ctx;
               Color sum(0.f);
@@ -108,6 +148,8 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
               if (kCount) result.cost[pixel] = static_cast<float>(ctx.cost.cost()) * inv_spp;
             }
           }
+          if (abandoned) return;
+          mark_done(w, x0, x1, y0, y1, result);
           int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
           if (options.progress) options.progress(finished, tiles);
         }
@@ -139,7 +181,10 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
   tbb::parallel_for(tbb::blocked_range<int>(0, h + 1, 1), [&](const tbb::blocked_range<int>& r) {
     set_denormal_modes();
     for (int y = r.begin(); y != r.end(); ++y) {
-      for (int x = 0; x <= w; ++x) {
+      if (stop_requested(options)) return;
+      // A corner row is needed by the pixel rows above and below it.
+      const bool needed = !resumed(options, w, 0, w, std::max(y - 1, 0), std::min(y + 1, h));
+      for (int x = 0; x <= w && needed; ++x) {
         TraceContext ctx;
         const Ray ray =
             scene.camera.generate(static_cast<float>(x) / w, static_cast<float>(y) / h, aspect);
@@ -152,12 +197,19 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
     }
   });
   if (kCount) result.cost.assign(static_cast<size_t>(w) * h, 0.f);
+  // Stopped while tracing corners: some are missing, so no pixel row may use them.
+  const bool corners_complete = !stop_requested(options);
   tbb::parallel_for(tbb::blocked_range<int>(0, h, 1), [&](const tbb::blocked_range<int>& r) {
     set_denormal_modes();
     AdaptivePixel lattice(depth);
     const double step = 1.0 / (lattice.side() - 1);
     for (int y = r.begin(); y != r.end(); ++y) {
       RayCounters& counters = row_counters[static_cast<size_t>(h + 1 + y)];
+      if (resumed(options, w, 0, w, y, y + 1)) {
+        copy_resumed(options, 0, w, y, y + 1, result);
+        continue;
+      }
+      if (!corners_complete || stop_requested(options)) continue;
       for (int x = 0; x < w; ++x) {
         const size_t a = y * cw + x, b = a + cw;
         TraceContext ctx;
@@ -177,6 +229,7 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
               0.25f * (corner_cost[a] + corner_cost[a + 1] + corner_cost[b] + corner_cost[b + 1]) +
               static_cast<float>(ctx.cost.cost());
       }
+      mark_done(w, 0, w, y, y + 1, result);
       if (depth > 0) {
         const int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
         if (options.progress) options.progress(finished, steps);
@@ -197,8 +250,20 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
                       .plan = make_plan(scene, options.accel, options.plan),
                       .aa = options.aa,
                       .adaptive = options.adaptive,
-                      .accel = {}};
+                      .accel = {},
+                      .nonfinite_pixels = 0,
+                      .first_nonfinite_x = -1,
+                      .first_nonfinite_y = -1,
+                      .build_s = 0.0,
+                      .render_s = 0.0,
+                      .done = std::vector<uint8_t>(static_cast<size_t>(w) * h, 0),
+                      .stopped = false,
+                      .resumed_pixels = 0};
   result.adaptive.depth = std::clamp(result.adaptive.depth, 0, kMaxAaDepth);
+  if ((options.resume_film || options.resume_done) &&
+      !(options.resume_film && options.resume_done && options.resume_film->width == w &&
+        options.resume_film->height == h && options.resume_done->size() == result.done.size()))
+    throw InputError("resume: the partial image does not match the render's size");
 
   // Textures are opened only for scenes that use them, before any work is done.
   std::unique_ptr<TextureSampler> textures;
@@ -229,6 +294,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
       render_tiles<false>(scene, options, intersector, textures.get(), result);
   });
   result.render_s = seconds_since(t0);
+  result.stopped = stop_requested(options) &&
+                   std::find(result.done.begin(), result.done.end(), 0) != result.done.end();
+  if (options.resume_done)
+    for (size_t i = 0; i < result.done.size(); ++i)
+      result.resumed_pixels += (*options.resume_done)[i] != 0;
   return result;
 }
 

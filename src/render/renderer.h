@@ -10,6 +10,8 @@
 #include "render/ray_counters.h"
 #include "scene/scene.h"
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -35,6 +37,16 @@ struct RenderOptions {
   PlanSwitches plan;
   /// Called with (tiles done, tiles total) from worker threads, at most once per tile.
   std::function<void(int, int)> progress;
+  /// Set (by a signal handler) to stop early: no new tile or row is started and
+  /// one in progress is abandoned at its next pixel row; RenderResult::done says
+  /// which pixels are finished.
+  const std::atomic<bool>* stop = nullptr;
+  /// Continuing an interrupted render: pixels with resume_done[i] != 0 are taken
+  /// from resume_film and the tiles (adaptive: rows) made only of them are not
+  /// traced. Every pixel is a pure function of (scene, options, pixel), so the
+  /// result equals an uninterrupted render's.
+  const Film* resume_film = nullptr;
+  const std::vector<uint8_t>* resume_done = nullptr;
 };
 
 struct RenderResult {
@@ -51,6 +63,10 @@ struct RenderResult {
   int first_nonfinite_x = -1, first_nonfinite_y = -1;
   double build_s = 0.0;
   double render_s = 0.0;
+  /// Per pixel, row-major: 1 when the film holds its final value (traced now or resumed).
+  std::vector<uint8_t> done;
+  bool stopped = false;         ///< options.stop was seen: some pixels may be missing
+  uint64_t resumed_pixels = 0;  ///< taken from options.resume_film
 };
 
 /// Renders `scene` with its own settings and image size (apply overrides to the
