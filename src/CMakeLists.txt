@@ -62,6 +62,7 @@ add_library(whitted_core STATIC
   stress/n15_scale.cpp
   scene/builder.cpp
   scene/geometry.cpp
+  scene/limits.cpp
   scene/scene.cpp
   scene/shapes.cpp
   scene/io/gltf_loader.cpp

@@ -34,6 +34,7 @@ add_executable(whitted_tests
   render/texture_test.cpp
   scene/gltf_loader_test.cpp
   scene/json_loader_test.cpp
+  scene/limits_test.cpp
   scene/nff_loader_test.cpp
   scene/obj_loader_test.cpp
   scene/ply_loader_test.cpp

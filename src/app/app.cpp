@@ -25,6 +25,19 @@ const char* version_string() {
   return v.c_str();
 }
 
+namespace {
+
+/// An error is one line on stderr (DESIGN.md 3), whatever a library put in it.
+std::string one_line(const char* what) {
+  std::string s(what);
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ';';
+  return s;
+}
+
+}  // namespace
+
 int run_app(int argc, const char* const* argv) {
   CLI::App app{
       "whitted: a recursive (Whitted) ray tracer and a laboratory for acceleration structures"};
@@ -73,16 +86,16 @@ int run_app(int argc, const char* const* argv) {
     if (stress_cmd->parsed()) return run_stress(stress_args);
     if (sweep_cmd->parsed()) return run_sweep(sweep_args);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "whitted: %s\n", e.what());
+    std::fprintf(stderr, "whitted: %s\n", one_line(e.what()).c_str());
     return kExitBadInput;
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "whitted: %s\n", e.what());
+    std::fprintf(stderr, "whitted: %s\n", one_line(e.what()).c_str());
     return kExitInternal;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "whitted: out of memory\n");
     return kExitInternal;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "whitted: internal error: %s\n", e.what());
+    std::fprintf(stderr, "whitted: internal error: %s\n", one_line(e.what()).c_str());
     return kExitInternal;
   }
   return kExitInternal;

@@ -53,15 +53,21 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   cmd->add_option("scene", a.scene, "Scene file (.json, .gltf, .glb, .nff, .obj, .ply)")
       ->required();
   cmd->add_option("-o,--output", a.output, "Output image (.exr or .png)")->required();
+  // Ranges here are only what the types hold; the limits (--limit) are checked
+  // once all options are known.
   cmd->add_option("--width", a.width, "Image width in pixels (overrides the scene)")
-      ->check(CLI::Range(1, static_cast<int>(kMaxImageDimension)));
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--height", a.height, "Image height in pixels (overrides the scene)")
-      ->check(CLI::Range(1, static_cast<int>(kMaxImageDimension)));
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--camera", a.camera,
                   "glTF: which camera, by depth-first index (from 0) or node/camera name");
-  cmd->add_option("--spp", a.spp, "Samples per pixel, stratified")->check(CLI::Range(1, kMaxSpp));
+  cmd->add_option("--spp", a.spp, "Samples per pixel, stratified")->check(CLI::PositiveNumber);
   cmd->add_option("--max-depth", a.max_depth, "Maximum ray depth (camera rays have depth 1)")
-      ->check(CLI::Range(0, kMaxDepth));
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--limit", a.limits,
+                  "Raise or lower a limit on what the scene and options may ask for, NAME=N "
+                  "(repeatable): " +
+                      Limits::describe());
   cmd->add_option("--min-contribution", a.min_contribution,
                   "Skip secondary rays whose path weight is below this")
       ->check(CLI::NonNegativeNumber);
@@ -172,16 +178,23 @@ RenderJob prepare_render(const RenderArgs& a) {
                        " itself (NUMERICS.md 2.1); do not combine them");
   }
   LoadOptions load_options;
+  for (const std::string& l : a.limits) load_options.limits.set(l);
+  const Limits& limits = load_options.limits;
+  if (a.width > limits.image_size || a.height > limits.image_size)
+    throw InputError("--width/--height: more than " + std::to_string(limits.image_size) +
+                     " pixels (the limit image-size; raise it with --limit image-size=N)");
+  if (a.spp > limits.spp)
+    throw InputError("--spp: more than " + std::to_string(limits.spp) +
+                     " samples per pixel (the limit spp; raise it with --limit spp=N)");
+  if (a.max_depth > limits.depth)
+    throw InputError("--max-depth: deeper than " + std::to_string(limits.depth) +
+                     " (the limit depth; raise it with --limit depth=N)");
   load_options.camera = a.camera;
   Scene scene = load_scene(a.scene, load_options);
   for (const std::string& w : scene.warnings.messages)
     std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (a.width > 0) scene.image.width = a.width;
   if (a.height > 0) scene.image.height = a.height;
-  if (int64_t{scene.image.width} * scene.image.height > kMaxImagePixels)
-    throw InputError("--width/--height: " + std::to_string(scene.image.width) + " x " +
-                     std::to_string(scene.image.height) + " pixels exceeds the limit of " +
-                     std::to_string(kMaxImagePixels));
   if (a.spp > 0) scene.settings.spp = a.spp;
   if (a.aa == "none") scene.settings.spp = 1;
   if (!a.error_color.empty()) {
@@ -196,6 +209,11 @@ RenderJob prepare_render(const RenderArgs& a) {
   if (a.max_depth >= 0) scene.settings.max_depth = a.max_depth;
   if (a.min_contribution >= 0)
     scene.settings.min_contribution = static_cast<float>(a.min_contribution);
+
+  const std::string film = limits.check_film(scene.image.width, scene.image.height,
+                                             a.spd_sampling || a.aa == "adaptive", cost);
+  if (!film.empty())
+    throw InputError((a.width > 0 || a.height > 0 ? "--width/--height: " : a.scene + ": ") + film);
 
   RenderJob job;
   job.load_s = std::chrono::duration<double>(clock::now() - t_start).count();

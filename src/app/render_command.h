@@ -39,6 +39,7 @@ struct RenderArgs {
   std::string plan_off;  ///< RenderPlan skips switched off, comma-separated, or "all" ///<
                          ///< NUMERICS.md 2.1's reference settings
   std::string numerics = "robust";  ///< robust | rtg6 | textbook (NUMERICS.md baselines)
+  std::vector<std::string> limits;  ///< NAME=VALUE (scene/limits.h)
   std::string command_line;
 };
 

@@ -42,9 +42,9 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArgs& a) {
   cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--width", a.width, "Image width (overrides the scene)")
-      ->check(CLI::Range(1, static_cast<int>(kMaxImageDimension)));
+      ->check(CLI::Range(1, static_cast<int>(Limits{}.image_size)));
   cmd->add_option("--height", a.height, "Image height (overrides the scene)")
-      ->check(CLI::Range(1, static_cast<int>(kMaxImageDimension)));
+      ->check(CLI::Range(1, static_cast<int>(Limits{}.image_size)));
   cmd->add_flag("-q,--quiet", a.quiet, "Only the summary lines");
   return cmd;
 }

@@ -4,9 +4,16 @@
 
 namespace whitted {
 
-SceneBuilder::SceneBuilder(std::string path) {
+SceneBuilder::SceneBuilder(std::string path, Limits limits) : limits_(limits) {
   scene_.path = std::move(path);
   scene_.materials.push_back(default_material());
+}
+
+void SceneBuilder::reserve_primitives(size_t more) {
+  if (static_cast<int64_t>(more) > limits_.primitives - primitives_)
+    throw InputError(scene_.path + ": more than " + std::to_string(limits_.primitives) +
+                     " primitives (the limit; raise it with --limit primitives=N)");
+  primitives_ += static_cast<int64_t>(more);
 }
 
 uint32_t SceneBuilder::add_material(Material m) {
@@ -26,6 +33,7 @@ uint32_t SceneBuilder::add_texture(Texture t) {
 void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
                             std::span<const DVec3> normals, std::span<const Vec2> uvs,
                             std::span<const uint32_t> materials) {
+  reserve_primitives(indices.size());
   Geometry& g = scene_.geometry;
   const uint32_t base = static_cast<uint32_t>(positions_.size());
   const uint32_t object = new_object();
@@ -57,6 +65,7 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
 }
 
 void SceneBuilder::add_sphere(DVec3 centre, double radius, uint32_t material) {
+  reserve_primitives(1);
   Geometry& g = scene_.geometry;
   sphere_centres_.push_back(centre);
   g.sphere_radius.push_back(static_cast<float>(radius));
@@ -69,6 +78,7 @@ void SceneBuilder::add_sphere(DVec3 centre, double radius, uint32_t material) {
 void SceneBuilder::add_quadric(const std::array<double, 10>& coef, const DMat4& local_to_world,
                                DVec3 clip_lo, DVec3 clip_hi, double radial_limit2,
                                uint32_t material, uint32_t object) {
+  reserve_primitives(1);
   quadrics_.push_back({coef, local_to_world, clip_lo, clip_hi, radial_limit2, material, object});
   Quadric q = make_quadric(coef, local_to_world, clip_lo, clip_hi, radial_limit2);
   if (q.bounded()) {
@@ -83,6 +93,7 @@ void SceneBuilder::add_quadric(const std::array<double, 10>& coef, const DMat4& 
 }
 
 void SceneBuilder::add_plane(DVec3 point, DVec3 normal, uint32_t material) {
+  reserve_primitives(1);
   Geometry& g = scene_.geometry;
   plane_points_.push_back(point);
   g.plane_normal.push_back(Vec3(glm::normalize(normal)));

@@ -4,6 +4,7 @@
 // NUMERICS.md H7), so a scene placed at 1e6 renders like one at the origin.
 
 #include "core/aabb.h"
+#include "scene/limits.h"
 #include "scene/scene.h"
 
 #include <array>
@@ -29,7 +30,10 @@ struct LightSpec {
 
 class SceneBuilder {
  public:
-  explicit SceneBuilder(std::string path);
+  explicit SceneBuilder(std::string path, Limits limits = {});
+
+  /// The limits loaders check what a file asks for against.
+  const Limits& limits() const { return limits_; }
 
   uint32_t add_material(Material m);
   uint32_t new_object();
@@ -72,7 +76,12 @@ class SceneBuilder {
   Scene finish();
 
  private:
+  /// Throws InputError when `more` primitives would pass limits_.primitives.
+  void reserve_primitives(size_t more);
+
   Scene scene_;
+  Limits limits_;
+  int64_t primitives_ = 0;
   std::optional<CameraSpec> camera_;
   bool floating_origin_ = true;
   std::vector<LightSpec> lights_;

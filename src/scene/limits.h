@@ -1,19 +1,42 @@
 #pragma once
-// Sanity limits on user-controlled sizes: beyond them a scene or option is
-// rejected with a clear error instead of exhausting memory or the stack.
+// Limits on what a scene file or the command line may ask for: beyond them the
+// input is rejected with a clear error (exit 2, nothing written) instead of
+// exhausting memory, time or the stack. Every limit is an option,
+// `--limit NAME=VALUE` (docs/reliability.md), with the defaults below; each
+// may be raised only up to a hard ceiling that keeps the program itself safe.
 
 #include <cstdint>
+#include <string>
 
 namespace whitted {
 
-inline constexpr int64_t kMaxImageDimension = 1 << 16;
-/// 2^28 pixels = 3 GiB of float RGB film, far beyond any sensible Whitted render here.
-inline constexpr int64_t kMaxImagePixels = int64_t{1} << 28;
-inline constexpr int kMaxSpp = 1 << 16;
-inline constexpr int kMaxDepth = 256;
-inline constexpr int kMaxIncludeDepth = 32;
-/// Numbers in one glTF accessor (count x components): 2^26 bounds what an accessor
-/// without a buffer view (zeros plus sparse values) allocates to 512 MB.
-inline constexpr int64_t kMaxGltfElements = int64_t{1} << 26;
+struct Limits {
+  /// Width and height, each.
+  int64_t image_size = 65536;
+  /// Memory of the film and its per-pixel buffers; also never more than the
+  /// machine's physical memory.
+  int64_t film_mb = 4096;
+  int64_t spp = 65536;
+  /// Ray depth (the integrator recurses once per bounce).
+  int64_t depth = 256;
+  /// JSON includes nested inside each other.
+  int64_t include_depth = 32;
+  /// Triangles, spheres, quadrics and planes in one scene.
+  int64_t primitives = int64_t{1} << 27;
+  /// Numbers in one glTF accessor (count x components): an accessor without a
+  /// buffer view allocates them all, so this bounds it (2^26: 256 MB of floats).
+  int64_t accessor_numbers = int64_t{1} << 26;
+
+  /// "film-mb=8192"; throws InputError naming --limit and the known names.
+  void set(const std::string& entry);
+  /// The names, defaults and ceilings, for --help and the docs.
+  static std::string describe();
+
+  /// Bytes per pixel of the film and the buffers that grow with it (done mask,
+  /// adaptive corner lattice, cost AOVs, the output conversion).
+  static int64_t film_bytes(int64_t width, int64_t height, bool adaptive, bool cost);
+  /// Empty when a width x height film fits, else what is wrong ("needs 3.2 GiB ...").
+  std::string check_film(int64_t width, int64_t height, bool adaptive, bool cost) const;
+};
 
 }  // namespace whitted

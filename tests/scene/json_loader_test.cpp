@@ -82,7 +82,7 @@ TEST(JsonLoaderErrors, DegenerateCamerasAndImages) {
   expect_error(scene_with(R"("image": {"width": 0, "height": 10})"), {"/image/width"});
   expect_error(scene_with(R"("image": {"width": 1000000, "height": 1000000})"), {"/image/width"});
   expect_error(scene_with(R"("image": {"width": 60000, "height": 60000})"),
-               {"/image", "exceeds the limit"});
+               {"/image", "more than the limit film-mb=4096"});
 }
 
 TEST(JsonLoader, DefaultsFollowTheFormat) {

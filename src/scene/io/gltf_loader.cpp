@@ -240,9 +240,11 @@ class GltfLoader {
       fail(p + "/componentType", std::string("unsupported component type ") +
                                      std::to_string(a.componentType) + " for " + what);
     const int comps = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
-    if (a.count > static_cast<size_t>(kMaxGltfElements / comps))
-      fail(p + "/count",
-           "more than " + std::to_string(kMaxGltfElements) + " numbers in one accessor");
+    const int64_t max_numbers = b_.limits().accessor_numbers;
+    if (a.count > static_cast<size_t>(max_numbers / comps))
+      fail(p + "/count", "more than " + std::to_string(max_numbers) +
+                             " numbers in one accessor (the limit accessor-numbers; raise it "
+                             "with --limit accessor-numbers=N)");
     if (a.bufferView < -1) fail(p + "/bufferView", "expected a non-negative index");
     // Check that the data exists before allocating for a count the file may invent.
     if (a.bufferView >= 0)
@@ -656,7 +658,8 @@ class GltfLoader {
     if (aspect > 0 && std::isfinite(aspect)) {
       ImageSize& img = b_.scene().image;
       img.height = 480;
-      img.width = static_cast<int>(std::clamp(std::lround(480 * aspect), 1L, kMaxImageDimension));
+      img.width =
+          static_cast<int>(std::clamp(std::lround(480 * aspect), 1L, long{b_.limits().image_size}));
     }
   }
 };

@@ -99,12 +99,11 @@ class JsonSceneLoader {
     r_.expect_object(j, p, {"width", "height"});
     ImageSize& s = b_.scene().image;
     if (const Json* w = JsonReader::find(j, "width"))
-      s.width = static_cast<int>(r_.integer(*w, p + "/width", 1, kMaxImageDimension));
+      s.width = static_cast<int>(r_.integer(*w, p + "/width", 1, b_.limits().image_size));
     if (const Json* h = JsonReader::find(j, "height"))
-      s.height = static_cast<int>(r_.integer(*h, p + "/height", 1, kMaxImageDimension));
-    if (int64_t{s.width} * s.height > kMaxImagePixels)
-      r_.fail(p, "image of " + std::to_string(s.width) + " x " + std::to_string(s.height) +
-                     " pixels exceeds the limit of " + std::to_string(kMaxImagePixels) + " pixels");
+      s.height = static_cast<int>(r_.integer(*h, p + "/height", 1, b_.limits().image_size));
+    const std::string film = b_.limits().check_film(s.width, s.height, false, false);
+    if (!film.empty()) r_.fail(p, film);
   }
 
   void render(const Json& j, const Ptr& p) {
@@ -113,11 +112,11 @@ class JsonSceneLoader {
                       "transmissive_shadows", "error_color"});
     RenderSettings& s = b_.scene().settings;
     if (const Json* v = JsonReader::find(j, "max_depth"))
-      s.max_depth = static_cast<int>(r_.integer(*v, p + "/max_depth", 0, kMaxDepth));
+      s.max_depth = static_cast<int>(r_.integer(*v, p + "/max_depth", 0, b_.limits().depth));
     if (const Json* v = JsonReader::find(j, "min_contribution"))
       s.min_contribution = static_cast<float>(r_.non_negative(*v, p + "/min_contribution"));
     if (const Json* v = JsonReader::find(j, "spp"))
-      s.spp = static_cast<int>(r_.integer(*v, p + "/spp", 1, kMaxSpp));
+      s.spp = static_cast<int>(r_.integer(*v, p + "/spp", 1, b_.limits().spp));
     if (const Json* v = JsonReader::find(j, "background"))
       s.background = r_.color(*v, p + "/background");
     if (const Json* v = JsonReader::find(j, "ambient")) s.ambient = r_.color(*v, p + "/ambient");
@@ -617,7 +616,10 @@ class JsonSceneLoader {
   void require_file(const std::string& resolved, const Ptr& p) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(resolved, ec))
-      r_.fail(p, "cannot open '" + resolved + "' (no such file)");
+      r_.fail(p,
+              "cannot open '" + resolved + "' (" +
+                  (std::filesystem::exists(resolved, ec) ? "not a regular file" : "no such file") +
+                  ")");
   }
 
   void include(const Json& o, const Ptr& p, const DMat4& parent) {
@@ -633,8 +635,10 @@ class JsonSceneLoader {
     if (ec) canonical = resolved;
     if (std::find(stack_.begin(), stack_.end(), canonical) != stack_.end())
       r_.fail(p + "/file", "include cycle: '" + resolved + "' is already being loaded");
-    if (stack_.size() >= static_cast<size_t>(kMaxIncludeDepth))
-      r_.fail(p + "/file", "includes nested deeper than " + std::to_string(kMaxIncludeDepth));
+    const int64_t max_nesting = b_.limits().include_depth;
+    if (static_cast<int64_t>(stack_.size()) >= max_nesting)
+      r_.fail(p + "/file", "includes nested deeper than " + std::to_string(max_nesting) +
+                               " (the limit include-depth; raise it with --limit include-depth=N)");
     if (ext == ".json") {
       stack_.push_back(canonical);
       JsonSceneLoader(b_, resolved, stack_).load(xf, false);

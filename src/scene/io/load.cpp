@@ -17,6 +17,9 @@ std::string read_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path + ": is a directory, not a file");
+  // A device or pipe (/dev/zero, /dev/stdin) could be read forever.
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw InputError(path + ": not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::ostringstream ss;
@@ -40,7 +43,10 @@ std::string resolve_relative(const std::string& from, const std::string& name) {
 
 Scene load_scene(const std::string& path, const LoadOptions& options) {
   const std::string ext = file_extension(path);
-  SceneBuilder builder(path);
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw InputError(path + ": not a regular file");
+  SceneBuilder builder(path, options.limits);
   if (!options.camera.empty() && ext != ".gltf" && ext != ".glb")
     throw InputError(path + ": --camera selects among glTF cameras; this file has one camera");
   if (ext == ".gltf" || ext == ".glb") {

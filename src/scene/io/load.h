@@ -1,6 +1,7 @@
 #pragma once
 // Loads any supported scene file by extension.
 
+#include "scene/limits.h"
 #include "scene/scene.h"
 
 #include <string>
@@ -10,6 +11,8 @@ namespace whitted {
 struct LoadOptions {
   /// glTF: which camera ("" the first, a depth-first index, or a node or camera name).
   std::string camera;
+  /// What the file may ask for (--limit).
+  Limits limits;
 };
 
 /// Throws InputError (naming the file) for a missing, unreadable or invalid file.

@@ -21,6 +21,30 @@ Color to_color(const tinyobj::real_t c[3]) {
 }
 
 /// MTL to the Whitted model: illum 3 and up reflect Ks, 4, 6 and 7 also refract.
+/// tinyobjloader's MaterialFileReader, except that only a regular file is
+/// opened: an `mtllib` naming a device (../dev/zero) would be read forever.
+class RegularMtlReader : public tinyobj::MaterialReader {
+ public:
+  explicit RegularMtlReader(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* names, std::string* warning,
+                  std::string* error) override {
+    const std::filesystem::path file = dir_ / name;
+    std::error_code ec;
+    std::ifstream in;
+    if (std::filesystem::is_regular_file(file, ec)) in.open(file);
+    if (!in.is_open()) {
+      *warning += "Material file [ " + file.string() + " ] not found or not a regular file\n";
+      return false;
+    }
+    tinyobj::LoadMtl(names, materials, &in, warning, error);
+    return true;
+  }
+
+ private:
+  std::filesystem::path dir_;
+};
+
 Material from_mtl(const tinyobj::material_t& m) {
   Material out = default_material();
   out.name = m.name;
@@ -87,18 +111,21 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot open file");
   check_vertex_numbers(path);
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  config.mtl_search_path = std::filesystem::path(path).parent_path().string();
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config)) {
-    std::string err = reader.Error();
-    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
-    throw InputError(path + ": invalid OBJ: " + (err.empty() ? "parse failed" : err));
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warning, error;
+  {
+    std::ifstream in(path);
+    RegularMtlReader mtl(std::filesystem::path(path).parent_path());
+    if (!in || !tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &in, &mtl,
+                                 /*triangulate=*/true, /*default_vcols_fallback=*/false)) {
+      while (!error.empty() && (error.back() == '\n' || error.back() == '\r')) error.pop_back();
+      throw InputError(path + ": invalid OBJ: " + (error.empty() ? "parse failed" : error));
+    }
   }
-  if (!reader.Warning().empty()) {
-    std::string w = reader.Warning();
+  if (!warning.empty()) {
+    std::string w = warning;
     while (!w.empty() && w.back() == '\n') w.pop_back();
     // tinyobjloader drops a face of fewer than 3 vertices with a warning;
     // DESIGN.md 4.4 makes it an error.
@@ -106,14 +133,13 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
       throw InputError(path + ": a face with fewer than 3 vertices (expected 3 or more)");
     builder.scene().warnings.add(path + ": " + w);
   }
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
   const size_t nv = attrib.vertices.size() / 3;
   const size_t nn = attrib.normals.size() / 3;
   std::vector<uint32_t> mtl_ids;
   bool textured = false;
   if (!material) {
     const std::string dir = std::filesystem::path(path).parent_path().string();
-    for (const tinyobj::material_t& m : reader.GetMaterials()) {
+    for (const tinyobj::material_t& m : materials) {
       Material mat = from_mtl(m);
       if (!m.diffuse_texname.empty()) {
         mat.diffuse_texture = static_cast<int32_t>(builder.add_texture(map_kd(m, dir, path)));
@@ -162,7 +188,7 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
       positions[i] = DVec3(xf * glm::dvec4(attrib.vertices[3 * i], attrib.vertices[3 * i + 1],
                                            attrib.vertices[3 * i + 2], 1.0));
   }
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+  for (const tinyobj::shape_t& shape : shapes) {
     size_t offset = 0;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
       const size_t fv = shape.mesh.num_face_vertices[f];
