@@ -8,7 +8,8 @@
 # (default 60). The corpus grows in build/fuzz/corpus/TARGET across runs and is
 # seeded from scripts/fuzz_seeds.py; crashes, hangs (10 s) and out-of-memory
 # inputs land in build/fuzz/findings/TARGET/. Each run appends
-# "date,commit,target,seconds,execs,findings" to build/fuzz/runs.csv. Exits 1
+# "date,commit,target,seconds,execs,findings" to build/fuzz/runs.csv (seconds as
+# run: libFuzzer stops at its first finding). Exits 1
 # when any target found something: turn each finding into a file in
 # tests/data/fuzz/ (the regression test replays them all).
 set -euo pipefail
@@ -29,6 +30,7 @@ while [ $# -gt 0 ]; do
 done
 [ ${#targets[@]} -eq 0 ] && targets=(json nff obj ply gltf render_cli)
 
+./scripts/install-deps.sh --with-fuzz
 cmake --preset fuzz >/dev/null
 cmake --build build/fuzz
 
@@ -43,19 +45,19 @@ run_one() {
   local corpus="$out/corpus/$t" findings="$out/findings/$t" log="$out/logs/$t.log"
   mkdir -p "$corpus" "$findings" "$out/logs"
   # Seeds first, then the kept corpus, so new coverage is written to the corpus.
-  local rc=0
+  local rc=0 start=$SECONDS
   ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1" \
     UBSAN_OPTIONS="print_stacktrace=1" \
     "$out/fuzz/${t}_fuzzer" "$corpus" "$out/seeds/$t" \
     -max_total_time="$time_s" -timeout=10 -rss_limit_mb=4096 -max_len=16384 \
     -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1 || rc=$?
-  local execs
+  local elapsed=$((SECONDS - start)) execs
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   local found
   found=$(find "$findings" -type f | wc -l)
-  echo "$(date -u +%FT%TZ),$commit,$t,$time_s,${execs:-0},$found" >>"$out/runs.csv"
-  printf 'fuzz %-10s %4s s  %10s execs  exit %d  findings %d  (%s)\n' \
-    "$t" "$time_s" "${execs:-?}" "$rc" "$found" "$log"
+  echo "$(date -u +%FT%TZ),$commit,$t,$elapsed,${execs:-0},$found" >>"$out/runs.csv"
+  printf 'fuzz %-10s %5d s  %10s execs  exit %d  findings %d  (%s)\n' \
+    "$t" "$elapsed" "${execs:-?}" "$rc" "$found" "$log"
   return $((rc != 0 || found != 0))
 }
 

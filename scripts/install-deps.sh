@@ -12,11 +12,17 @@ packages=(
   fonts-dejavu-core
 )
 
-# The HTML regression report is checked in a real browser; only the test
-# command asks for it (--with-browser), so rendering does not pull Chromium in.
-if [ "${1:-}" = "--with-browser" ]; then
-  packages+=(chromium chromium-driver)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    # The HTML regression report is checked in a real browser; only the test
+    # command asks for it, so rendering does not pull Chromium in.
+    --with-browser) packages+=(chromium chromium-driver) ;;
+    # The fuzz targets are built with clang's libFuzzer (scripts/fuzz.sh).
+    --with-fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    *) echo "install-deps: unknown option $arg (expected --with-browser, --with-fuzz)" >&2; exit 2 ;;
+  esac
+done
+
 
 missing=()
 for p in "${packages[@]}"; do

@@ -185,8 +185,11 @@ void load_nff(SceneBuilder& b, const std::string& path, const DMat4& xf, bool to
           in.word(), in.number("the 'hither' distance");
         else if (k == "resolution") {
           in.word();
-          width = in.count("the x resolution", 1, 1 << 16);
-          height = in.count("the y resolution", 1, 1 << 16);
+          const int most = static_cast<int>(b.limits().image_size);
+          width = in.count("the x resolution", 1, most);
+          height = in.count("the y resolution", 1, most);
+          const std::string film = b.limits().check_film(width, height, false, false);
+          if (!film.empty()) in.fail(film);
         } else
           break;
       }

@@ -213,12 +213,16 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   if (!ended) fail("header has no end_header");
   if (!have_format) fail("header has no format line");
 
-  // A binary body cannot hold more elements than bytes: refuse absurd counts before allocating.
-  if (format != Format::kAscii) {
+  // A body cannot hold more entries than it has bytes for (binary: the sizes of
+  // the properties; ascii: at least one character each): refuse absurd counts
+  // before allocating or looping.
+  {
     for (const Element& e : elements) {
       uint64_t min_bytes = 0;
       for (const Property& p : e.properties)
-        min_bytes += p.is_list ? size_of(p.count_type) : size_of(p.type);
+        min_bytes += format == Format::kAscii ? 1
+                     : p.is_list              ? size_of(p.count_type)
+                                              : size_of(p.type);
       if (min_bytes > 0 && e.count > (data.size() - pos) / min_bytes + 1)
         throw InputError(path + ": element '" + e.name + "' declares " + std::to_string(e.count) +
                          " entries, more than the file's " + std::to_string(data.size() - pos) +
@@ -251,6 +255,7 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
       positions.reserve(e.count);
     }
     if (is_face && ilist < 0) throw InputError(path + ": face element lacks a vertex_indices list");
+    if (e.properties.empty()) continue;  // nothing to read, however many it declares
     std::vector<double> values(e.properties.size());
     std::vector<uint32_t> polygon;
     for (uint64_t i = 0; i < e.count; ++i) {
