@@ -119,16 +119,18 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
       tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
         set_denormal_modes();
         for (int tile = range.begin(); tile != range.end(); ++tile) {
-          if (stop_requested(options)) return;
           RayCounters& counters = tile_counters[static_cast<size_t>(tile)];
           const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
           const int x1 = std::min(x0 + ts, w), y1 = std::min(y0 + ts, h);
+          // Resumed tiles are kept even when stopping: a render interrupted
+          // again must not lose what the partial image already had.
           if (resumed(options, w, x0, x1, y0, y1)) {
             copy_resumed(options, x0, x1, y0, y1, result);
             int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
             if (options.progress) options.progress(finished, tiles);
             continue;
           }
+          if (stop_requested(options)) continue;
           bool abandoned = false;
           for (int y = y0; y < y1 && !abandoned; ++y) {
             abandoned = stop_requested(options);
@@ -148,7 +150,7 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
               if (kCount) result.cost[pixel] = static_cast<float>(ctx.cost.cost()) * inv_spp;
             }
           }
-          if (abandoned) return;
+          if (abandoned) continue;
           mark_done(w, x0, x1, y0, y1, result);
           int finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
           if (options.progress) options.progress(finished, tiles);

@@ -63,6 +63,12 @@ TEST_P(StopAndResume, GivesTheUninterruptedFilm) {
     EXPECT_FALSE(resumed.stopped);
     EXPECT_EQ(resumed.resumed_pixels, static_cast<uint64_t>(finished));
     EXPECT_EQ(resumed.film.rgb, whole.film.rgb) << "stop after " << stop_after;
+    // Interrupted again at once, a resumed render keeps everything it was given.
+    std::atomic<bool> at_once{true};
+    RenderOptions again = second;
+    again.stop = &at_once;
+    const RenderResult kept = render(s, again);
+    EXPECT_EQ(kept.done, part.done);
     // Only what was missing is traced again.
     if (finished > 0) {
       EXPECT_LT(resumed.counters.total(), whole.counters.total());
