@@ -2,16 +2,18 @@
 # Builds the libFuzzer targets (fuzz preset: clang, ASan + UBSan) and runs each
 # for a given time, two at a time on this machine's two cores.
 #
-#   scripts/fuzz.sh [--time SECONDS] [--jobs N] [--ci] [TARGET...]
+#   scripts/fuzz.sh [--time SECONDS] [--jobs N] [TARGET[=SECONDS]...]
 #
-# TARGET: json nff obj ply gltf render_cli (default: all). --time is per target
-# (default 60). The corpus grows in build/fuzz/corpus/TARGET across runs and is
-# seeded from scripts/fuzz_seeds.py; crashes, hangs (10 s) and out-of-memory
-# inputs land in build/fuzz/findings/TARGET/. Each run appends
-# "date,commit,target,seconds,execs,findings" to build/fuzz/runs.csv (seconds as
-# run: libFuzzer stops at its first finding). Exits 1
-# when any target found something: turn each finding into a file in
-# tests/data/fuzz/ (the regression test replays them all).
+# TARGET: json nff obj ply gltf render_cli (default: all); --time (default 60)
+# is per target, TARGET=SECONDS sets one target's own. Each target uses its
+# dictionary (fuzz/TARGET.dict). The corpus grows in build/fuzz/corpus/TARGET
+# from run to run and is seeded from scripts/fuzz_seeds.py; crashes, sanitizer
+# reports, hangs (10 s) and out-of-memory inputs land in
+# build/fuzz/findings/TARGET/. Each run appends
+# "date,commit,target,seconds,execs,findings" to build/fuzz/runs.csv (seconds
+# as fuzzed: libFuzzer stops at its first finding). Exits 1 when any target
+# found something: fix it, then add the input to tests/data/fuzz/TARGET/ (the
+# fuzz.TARGET.regressions tests replay them all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,8 +24,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --time) time_s="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
-    --ci) shift ;;  # accepted for clarity in .ci logs; CI is just --time 60
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -41,17 +42,20 @@ commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 [ -f "$out/runs.csv" ] || echo "date,commit,target,seconds,execs,findings" >"$out/runs.csv"
 
 run_one() {
-  local t="$1"
+  local t="$1" time_s="$2"
   local corpus="$out/corpus/$t" findings="$out/findings/$t" log="$out/logs/$t.log"
   mkdir -p "$corpus" "$findings" "$out/logs"
   # Seeds first, then the kept corpus, so new coverage is written to the corpus.
   local rc=0 start=$SECONDS
   ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1" \
     UBSAN_OPTIONS="print_stacktrace=1" \
-    "$out/fuzz/${t}_fuzzer" "$corpus" "$out/seeds/$t" \
+    "$out/fuzz/${t}_fuzzer" "$corpus" "$out/seeds/$t" -dict="fuzz/$t.dict" \
     -max_total_time="$time_s" -timeout=10 -rss_limit_mb=4096 -max_len=16384 \
     -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1 || rc=$?
-  local elapsed=$((SECONDS - start)) execs
+  # libFuzzer's own count of seconds fuzzed, else the wall time (it stops at a finding).
+  local elapsed execs
+  elapsed=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log" | tail -1)
+  elapsed=${elapsed:-$((SECONDS - start))}
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   local found
   found=$(find "$findings" -type f | wc -l)
@@ -63,9 +67,12 @@ run_one() {
 
 status=0
 pids=()
-for t in "${targets[@]}"; do
+for spec in "${targets[@]}"; do
+  t=${spec%%=*}
+  seconds=$time_s
+  [ "$spec" != "$t" ] && seconds=${spec#*=}
   [ -x "$out/fuzz/${t}_fuzzer" ] || { echo "fuzz.sh: no target '$t'" >&2; exit 2; }
-  run_one "$t" &
+  run_one "$t" "$seconds" &
   pids+=($!)
   if [ ${#pids[@]} -ge "$jobs" ]; then
     wait "${pids[0]}" || status=1
