@@ -122,6 +122,24 @@ TEST(Interrupt, KillNineLeavesTheExistingOutputIntact) {
   EXPECT_EQ(listing(dir.path()), std::vector<std::string>{"out.png"});
 }
 
+TEST(Interrupt, KillNineAtTheEndLeavesTheOldOutputOrTheNewNeverAPartOfOne) {
+  // Killed once the last tile is reported: while the image is encoded, written
+  // to its temporary file or renamed. Whichever moment it lands on, OUT is the
+  // old bytes or a whole new image (a temporary file may stay behind: kill -9
+  // cannot be cleaned up after).
+  test::TempDir dir;
+  dir.write("out.png", "an image the user already had");
+  Finished f = run_process(dir.path(), render_args({"--spp", "4"}), SIGKILL, 1.0);
+  const std::string now = slurp(dir.path() / "out.png");
+  if (now != "an image the user already had") {
+    const ImageData img = read_image((dir.path() / "out.png").string());
+    EXPECT_EQ(img.width, 256);
+    EXPECT_EQ(img.height, 256);
+  }
+  for (const std::string& name : listing(dir.path()))
+    EXPECT_TRUE(name == "out.png" || name.find(".tmp") != std::string::npos) << name;
+}
+
 class Resume : public testing::TestWithParam<std::vector<std::string>> {};
 
 TEST_P(Resume, SigtermKeepsFinishedTilesAndResumeGivesTheSameBytes) {
