@@ -4,12 +4,20 @@
 
 #include <bit>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
 namespace whitted {
 
 namespace {
+
+/// A number as the file would write it: 9, not 9.000000.
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
 
 enum class Format { kAscii, kLittle, kBig };
 enum class Type { kI8, kU8, kI16, kU16, kI32, kU32, kF32, kF64 };
@@ -275,7 +283,7 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
           if (int(k) == ilist) {
             if (!(idx >= 0) || idx >= static_cast<double>(positions.size()))
               throw InputError(path + ": face " + std::to_string(i) + ": vertex index " +
-                               std::to_string(idx) + " out of range (" +
+                               number_text(idx) + " out of range (" +
                                std::to_string(positions.size()) + " vertices)");
             polygon.push_back(static_cast<uint32_t>(idx));
           }
