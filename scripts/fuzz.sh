@@ -66,19 +66,22 @@ run_one() {
 }
 
 status=0
-pids=()
+running=0
 for spec in "${targets[@]}"; do
   t=${spec%%=*}
   seconds=$time_s
   [ "$spec" != "$t" ] && seconds=${spec#*=}
   [ -x "$out/fuzz/${t}_fuzzer" ] || { echo "fuzz.sh: no target '$t'" >&2; exit 2; }
-  run_one "$t" "$seconds" &
-  pids+=($!)
-  if [ ${#pids[@]} -ge "$jobs" ]; then
-    wait "${pids[0]}" || status=1
-    pids=("${pids[@]:1}")
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || status=1  # the first to finish frees its core
+    running=$((running - 1))
   fi
+  run_one "$t" "$seconds" &
+  running=$((running + 1))
 done
-for p in "${pids[@]}"; do wait "$p" || status=1; done
+while [ "$running" -gt 0 ]; do
+  wait -n || status=1
+  running=$((running - 1))
+done
 [ $status -eq 0 ] || echo "fuzz.sh: findings above; see build/fuzz/findings/" >&2
 exit $status

@@ -18,13 +18,14 @@ struct LimitInfo {
   const char* what;
 };
 
-// Ceilings: depth and include depth recurse (about 1 KB of stack per level in
-// an ASan build, and TBB workers have 4 MB); primitive ids are 32-bit.
+// Ceilings: depth and include depth recurse. A bounce is trace -> shade ->
+// spawn, 5-8 KB of stack in the ASan build, whose 4 MB TBB worker stacks
+// overflowed at depth 768 (a test renders the ceiling); primitive ids are 32-bit.
 constexpr LimitInfo kLimits[] = {
     {"image-size", &Limits::image_size, int64_t{1} << 20, "width and height, each, in pixels"},
     {"film-mb", &Limits::film_mb, int64_t{1} << 24, "film and per-pixel buffers, in MiB"},
     {"spp", &Limits::spp, int64_t{1} << 24, "samples per pixel"},
-    {"depth", &Limits::depth, 1024, "maximum ray depth"},
+    {"depth", &Limits::depth, 512, "maximum ray depth"},
     {"include-depth", &Limits::include_depth, 256, "JSON includes nested inside each other"},
     {"primitives", &Limits::primitives, (int64_t{1} << 31) - 1, "primitives in one scene"},
     {"accessor-numbers", &Limits::accessor_numbers, int64_t{1} << 31,

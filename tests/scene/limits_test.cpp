@@ -34,7 +34,7 @@ TEST(Limits, ParseNamesAndRanges) {
   EXPECT_THROW(l.set("film-mb"), InputError);
   EXPECT_THROW(l.set("film-mb=0"), InputError);
   EXPECT_THROW(l.set("film-mb=12x"), InputError);
-  EXPECT_THROW(l.set("depth=1025"), InputError);  // past the ceiling
+  EXPECT_THROW(l.set("depth=513"), InputError);  // past the ceiling
   try {
     l.set("bogus=1");
     ADD_FAILURE();
@@ -124,11 +124,11 @@ TEST(Limits, TheDeepestRecursionAllowedRendersOnWorkerThreads) {
       "lights": [{"type": "point", "position": [0, 0.5, 4]}],
       "objects": [{"type": "plane", "point": [0,0,-1], "normal": [0,0,1], "material": "m"},
                   {"type": "plane", "point": [0,0,6], "normal": [0,0,-1], "material": "m"}]})");
-  s.settings.max_depth = 1024;
+  s.settings.max_depth = 512;
   RenderOptions o;
   o.threads = 2;
   const RenderResult r = render(s, o);
-  EXPECT_GT(r.counters.of(RayKind::kReflection), 64u * 64u * 1000u);
+  EXPECT_GT(r.counters.of(RayKind::kReflection), 64u * 64u * 500u);
 }
 
 TEST(SpecialFiles, DevicesAndPipesAreNeverRead) {
