@@ -209,6 +209,8 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
       RayCounters& counters = row_counters[static_cast<size_t>(h + 1 + y)];
       if (resumed(options, w, 0, w, y, y + 1)) {
         copy_resumed(options, 0, w, y, y + 1, result);
+        if (depth > 0 && options.progress)
+          options.progress(done.fetch_add(1, std::memory_order_relaxed) + 1, steps);
         continue;
       }
       if (!corners_complete || stop_requested(options)) continue;
