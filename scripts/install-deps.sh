@@ -19,7 +19,9 @@ for arg in "$@"; do
     --with-browser) packages+=(chromium chromium-driver) ;;
     # The fuzz targets are built with clang's libFuzzer (scripts/fuzz.sh).
     --with-fuzz) packages+=(clang libclang-rt-14-dev) ;;
-    *) echo "install-deps: unknown option $arg (expected --with-browser, --with-fuzz)" >&2; exit 2 ;;
+    # POV-Ray 3.7, the reference renderer of bench/povray.sh.
+    --with-povray) packages+=(povray) ;;
+    *) echo "install-deps: unknown option $arg (expected --with-browser, --with-fuzz, --with-povray)" >&2; exit 2 ;;
   esac
 done
 

@@ -83,3 +83,8 @@ target_link_libraries(whitted_core
 add_executable(whitted app/main.cpp)
 target_link_libraries(whitted PRIVATE whitted_core whitted_warnings)
 set_target_properties(whitted PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The wide BVH's vector pass must compute what the scalar watertight test
+# computes, lane for lane: neither may fuse a multiply-add, in any build.
+set_source_files_properties(accel/bvh4.cpp geometry/triangle.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)

@@ -2,14 +2,14 @@
 
 namespace whitted {
 
-Bvh::Config Bvh::Config::from(const AccelOptions& o, const char* name) {
-  Config c;
+Bvh::Config Bvh::Config::from(const AccelOptions& o, const char* name, Config c) {
   c.bins = o.get_int(name, "bins", c.bins, 2, 32);
   c.max_leaf_size = o.get_int(name, "max_leaf_size", c.max_leaf_size, 1, 255);
   c.traversal_cost =
       static_cast<float>(o.get_double(name, "traversal_cost", c.traversal_cost, 0.0, 1e6));
   c.intersection_cost =
       static_cast<float>(o.get_double(name, "intersection_cost", c.intersection_cost, 1e-6, 1e6));
+  c.leaf_block = o.get_int(name, "leaf_block", c.leaf_block, 1, 16);
   o.reject_unread(name);
   return c;
 }

@@ -45,8 +45,15 @@ class Bvh : public TraversalVerbs<Bvh> {
     int max_leaf_size = 8;          ///< a node with more primitives is always split
     float traversal_cost = 1.f;     ///< SAH cost of visiting a node
     float intersection_cost = 1.f;  ///< SAH cost of one primitive test
-    /// Reads `name.KEY` options (bvh4 collapses a tree built with the same knobs).
-    static Config from(const AccelOptions& options, const char* name = kName);
+    /// Primitives tested together: the SAH counts a leaf of n as ceil(n / leaf_block)
+    /// tests (Embree's block-aware SAH), so wide leaves fill their lanes.
+    int leaf_block = 1;
+    /// Reads `name.KEY` options over `defaults` (bvh4 collapses a tree built with
+    /// the same knobs).
+    static Config from(const AccelOptions& options, const char* name, Config defaults);
+    static Config from(const AccelOptions& options, const char* name = kName) {
+      return from(options, name, Config{});
+    }
   };
   static constexpr const char* kName = "bvh";
 

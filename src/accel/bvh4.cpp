@@ -2,13 +2,17 @@
 
 #include <xmmintrin.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <chrono>
 
 namespace whitted {
 
 Bvh4::Config Bvh4::Config::from(const AccelOptions& o) {
-  return {Bvh::Config::from(o, kName)};
+  Bvh::Config defaults;
+  defaults.leaf_block = 4;  // one Tri4Block
+  return {Bvh::Config::from(o, kName, defaults)};
 }
 
 void Bvh4::build(const Geometry& geometry, std::span<const Aabb> boxes,
@@ -16,24 +20,56 @@ void Bvh4::build(const Geometry& geometry, std::span<const Aabb> boxes,
   const auto t0 = std::chrono::steady_clock::now();
   geometry_ = &geometry;
   nodes_.clear();
+  blocks_.clear();
+  has_others_ = false;
   Bvh binary(config_.binary);
   binary.build(geometry, boxes, centres);
   stats_ = binary.stats();
   stats_.name = kName;
-  leaf_prims_.assign(binary.leaf_prims().begin(), binary.leaf_prims().end());
   if (!binary.nodes().empty()) {
     nodes_.reserve(binary.nodes().size() / 2 + 1);
-    collapse(binary.nodes(), 0);
+    blocks_.reserve(binary.leaf_prims().size() / 2 + 1);
+    nodes_.emplace_back();
+    collapse(binary.nodes(), binary.leaf_prims(), 0, 0);
   }
   // Interior counts and bytes are the wide tree's; leaves, SAH cost and depth
   // are the binary tree's (the same leaves, so the same SAH quality).
   stats_.nodes = nodes_.size();
-  stats_.bytes = nodes_.size() * sizeof(Bvh4Node) + leaf_prims_.size() * sizeof(BvhLeafPrim);
+  stats_.bytes = nodes_.size() * sizeof(Bvh4Node) + blocks_.size() * sizeof(Tri4Block);
   stats_.build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-uint32_t Bvh4::collapse(std::span<const BvhNode> binary, uint32_t node) {
+uint32_t Bvh4::pack_leaf(std::span<const BvhLeafPrim> prims, uint8_t& block_count) {
+  const uint32_t first = static_cast<uint32_t>(blocks_.size());
+  const uint32_t triangles = geometry_->triangle_count();
+  // Triangles first, so the blocks the vector pass sees are full.
+  BvhLeafPrim sorted[256];
+  size_t n = 0;
+  for (const BvhLeafPrim& p : prims)
+    if (p.prim < triangles) sorted[n++] = p;
+  for (const BvhLeafPrim& p : prims)
+    if (p.prim >= triangles) sorted[n++] = p;
+  for (size_t i = 0; i < n; i += 4) {
+    Tri4Block& b = blocks_.emplace_back();
+    for (int lane = 0; lane < 4; ++lane) {
+      const bool used = i + lane < n;
+      const BvhLeafPrim* p = used ? &sorted[i + lane] : nullptr;
+      const bool triangle = used && p->prim < triangles;
+      const Vec3 v[3] = {triangle ? p->v0 : Vec3(0.f), triangle ? p->v1 : Vec3(0.f),
+                         triangle ? p->v2 : Vec3(0.f)};
+      for (int k = 0; k < 3; ++k)
+        for (int axis = 0; axis < 3; ++axis) b.v[k][axis][lane] = v[k][axis];
+      b.prim[lane] = used ? p->prim : Tri4Block::kEmptyLane;
+      if (used && !triangle) has_others_ = true;
+    }
+  }
+  block_count = static_cast<uint8_t>(blocks_.size() - first);
+  return first;
+}
+
+void Bvh4::collapse(std::span<const BvhNode> binary, std::span<const BvhLeafPrim> prims,
+                    uint32_t node, uint32_t self) {
   // Gather up to four children by opening, each time, the interior child with
   // the largest surface area (the one most likely to be visited).
   uint32_t kids[4];
@@ -59,8 +95,9 @@ uint32_t Bvh4::collapse(std::span<const BvhNode> binary, uint32_t node) {
       kids[n++] = binary[open].index;
     }
   }
-  const uint32_t self = static_cast<uint32_t>(nodes_.size());
-  nodes_.emplace_back();
+  // The node is already allocated; its interior children are allocated side by
+  // side before any of them is filled, so one node's children share cache lines
+  // and pages (a depth-first order would scatter them across the subtrees).
   {
     Bvh4Node& w = nodes_[self];
     for (int i = 0; i < 4; ++i) {
@@ -77,10 +114,10 @@ uint32_t Bvh4::collapse(std::span<const BvhNode> binary, uint32_t node) {
     uint32_t child;
     uint8_t count = 0;
     if (k.is_leaf()) {
-      child = k.index;
-      count = static_cast<uint8_t>(k.count);
+      child = pack_leaf(prims.subspan(k.index, k.count), count);
     } else {
-      child = collapse(binary, kids[i]);  // may reallocate nodes_: index, never hold a reference
+      child = static_cast<uint32_t>(nodes_.size());
+      nodes_.emplace_back();  // may reallocate nodes_: index, never hold a reference
     }
     Bvh4Node& w = nodes_[self];
     w.lo_x[i] = k.lo.x;
@@ -93,7 +130,8 @@ uint32_t Bvh4::collapse(std::span<const BvhNode> binary, uint32_t node) {
     w.count[i] = count;
     w.valid |= 1u << i;
   }
-  return self;
+  for (int i = 0; i < n; ++i)
+    if (nodes_[self].count[i] == 0) collapse(binary, prims, kids[i], nodes_[self].child[i]);
 }
 
 template <bool kAnyHit, bool kCount>
@@ -117,17 +155,40 @@ bool Bvh4::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
   Entry cur{0, 0, ray.tmin};
   bool found = false;
   const uint32_t triangles = geometry_->triangle_count();
+  // The vector pass reproduces the robust test only; a textbook-numerics scene,
+  // or a ray whose direction the triangle test refuses, goes lane by lane.
+  const bool filter = geometry_->numerics != Numerics::kTextbook && std::isfinite(rb.sz);
   for (;;) {
     if (cur.count > 0) {
-      for (uint32_t i = cur.child; i < cur.child + cur.count; ++i) {
-        if (kCount) ++stats->tests;
-        const BvhLeafPrim& lp = leaf_prims_[i];
-        const bool hit_it = lp.prim < triangles ? geometry_->intersect_triangle_at(
-                                                      lp.prim, lp.v0, lp.v1, lp.v2, rb, hit)
-                                                : geometry_->intersect(lp.prim, rb, hit);
-        if (hit_it) {
-          found = true;
-          if (kAnyHit) return true;
+      for (uint32_t bi = cur.child; bi < cur.child + cur.count; ++bi) {
+        const Tri4Block& b = blocks_[bi];
+        // Triangles come first in a leaf: a block whose first lane is not one has none.
+        const bool any_triangle = b.prim[0] < triangles;
+        unsigned lanes = !any_triangle ? 0u : filter ? tri4_candidates(b, rb) : 0xFu;
+        if (kCount)
+          for (int lane = 0; lane < 4; ++lane)
+            stats->tests += b.prim[lane] != Tri4Block::kEmptyLane;
+        for (; lanes; lanes &= lanes - 1) {
+          const int lane = __builtin_ctz(lanes);
+          const uint32_t prim = b.prim[lane];
+          if (prim >= triangles) continue;
+          const Vec3 v0(b.v[0][0][lane], b.v[0][1][lane], b.v[0][2][lane]);
+          const Vec3 v1(b.v[1][0][lane], b.v[1][1][lane], b.v[1][2][lane]);
+          const Vec3 v2(b.v[2][0][lane], b.v[2][1][lane], b.v[2][2][lane]);
+          if (geometry_->intersect_triangle_at(prim, v0, v1, v2, rb, hit)) {
+            found = true;
+            if (kAnyHit) return true;
+          }
+        }
+        if (has_others_ && b.prim[3] >= triangles) {  // the last lane is not a triangle
+          for (int lane = 0; lane < 4; ++lane) {
+            const uint32_t prim = b.prim[lane];
+            if (prim < triangles || prim == Tri4Block::kEmptyLane) continue;
+            if (geometry_->intersect(prim, rb, hit)) {
+              found = true;
+              if (kAnyHit) return true;
+            }
+          }
         }
       }
     } else {
@@ -174,7 +235,13 @@ bool Bvh4::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
         }
         // Shadow rays take the children in slot order: sorting them by distance,
         // or leaves first, measured slower (bench on bunny and dragon).
-        for (int a = k - 1; a > 0; --a) stack[sp++] = hits[a];
+        for (int a = k - 1; a > 0; --a) {
+          stack[sp++] = hits[a];
+          // Its node (or first block) is needed soon after the nearest child's subtree.
+          _mm_prefetch(hits[a].count ? reinterpret_cast<const char*>(&blocks_[hits[a].child])
+                                     : reinterpret_cast<const char*>(&nodes_[hits[a].child]),
+                       _MM_HINT_T0);
+        }
         cur = hits[0];
         continue;
       }

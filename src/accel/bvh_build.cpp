@@ -56,6 +56,7 @@ struct Bins {
   BinBox box[3][kMaxBins];
   BinBox centres[3][kMaxBins];
   uint32_t count[3][kMaxBins];
+  uint32_t triangles[3][kMaxBins];  ///< of count, how many are triangles
 };
 
 /// Boxes of the primitives in a range and of their centroids.
@@ -66,8 +67,13 @@ struct RangeBounds {
 class Builder {
  public:
   Builder(const Bvh::Config& c, std::span<const Aabb> boxes, std::span<const Vec3> centres,
-          std::vector<uint32_t>& ids)
-      : cfg_(c), boxes_(boxes), centres_(centres), ids_(ids), bins_(std::min(c.bins, kMaxBins)) {}
+          std::vector<uint32_t>& ids, uint32_t triangle_count)
+      : cfg_(c),
+        boxes_(boxes),
+        centres_(centres),
+        ids_(ids),
+        bins_(std::min(c.bins, kMaxBins)),
+        triangle_count_(triangle_count) {}
 
   RangeBounds bounds_of(uint32_t begin, uint32_t end) const {
     RangeBounds r;
@@ -76,6 +82,13 @@ class Builder {
       r.centres.extend(centres_[ids_[i]]);
     }
     return r;
+  }
+
+  /// SAH tests for n primitives of which `triangles` are triangles: triangles
+  /// go leaf_block at a time, spheres and quadrics one by one.
+  float tests(uint32_t n, uint32_t triangles) const {
+    const uint32_t block = static_cast<uint32_t>(cfg_.leaf_block);
+    return static_cast<float>((triangles + block - 1) / block + (n - triangles));
   }
 
   /// `bounds` are those of the primitives in [begin, end), computed by the parent.
@@ -114,21 +127,25 @@ class Builder {
         // Sweep from the right to get the cost of every split between bins.
         std::array<float, kMaxBins> right_area{};
         std::array<uint32_t, kMaxBins> right_count{};
+        std::array<float, kMaxBins> right_tests{};
         Aabb acc;
-        uint32_t cnt = 0;
+        uint32_t cnt = 0, tris = 0;
         for (int b = bins_ - 1; b > 0; --b) {
           acc.extend(bins.box[axis][b].aabb());
           cnt += bins.count[axis][b];
+          tris += bins.triangles[axis][b];
           right_area[b] = acc.half_area();
           right_count[b] = cnt;
+          right_tests[b] = tests(cnt, tris);
         }
         acc = Aabb{};
-        cnt = 0;
+        cnt = tris = 0;
         for (int b = 0; b < bins_ - 1; ++b) {
           acc.extend(bins.box[axis][b].aabb());
           cnt += bins.count[axis][b];
+          tris += bins.triangles[axis][b];
           if (cnt == 0 || right_count[b + 1] == 0) continue;
-          float cost = acc.half_area() * cnt + right_area[b + 1] * right_count[b + 1];
+          float cost = acc.half_area() * tests(cnt, tris) + right_area[b + 1] * right_tests[b + 1];
           if (cost < best_cost) {
             best_cost = cost;
             best_axis = axis;
@@ -138,10 +155,11 @@ class Builder {
       }
       const float area = node->box.half_area();
       const float split_cost = cfg_.traversal_cost + cfg_.intersection_cost * best_cost / area;
-      const float leaf_cost = cfg_.intersection_cost * n;
-      if (best_axis < 0 ||
-          (n <= static_cast<uint32_t>(cfg_.max_leaf_size) && leaf_cost <= split_cost))
-        return node;
+      if (best_axis < 0) return node;
+      uint32_t node_triangles = 0;
+      for (int b = 0; b < bins_; ++b) node_triangles += bins.triangles[best_axis][b];
+      const float leaf_cost = cfg_.intersection_cost * tests(n, node_triangles);
+      if (n <= static_cast<uint32_t>(cfg_.max_leaf_size) && leaf_cost <= split_cost) return node;
       const float lo = centre_box.lo[best_axis], scale = bins_ / extent[best_axis];
       auto it = std::partition(ids_.begin() + begin, ids_.begin() + end, [&](uint32_t id) {
         return bin_index(centres_[id][best_axis], lo, scale) < best_split;
@@ -188,6 +206,7 @@ class Builder {
         out.box[axis][b].extend(box.lo, box.hi);
         out.centres[axis][b].extend(c, c);
         ++out.count[axis][b];
+        out.triangles[axis][b] += id < triangle_count_;
       }
     }
   }
@@ -199,6 +218,7 @@ class Builder {
         b.box[axis][k].reset();
         b.centres[axis][k].reset();
         b.count[axis][k] = 0;
+        b.triangles[axis][k] = 0;
       }
     return b;
   }
@@ -222,6 +242,7 @@ class Builder {
               a.box[axis][k].extend(b.box[axis][k]);
               a.centres[axis][k].extend(b.centres[axis][k]);
               a.count[axis][k] += b.count[axis][k];
+              a.triangles[axis][k] += b.triangles[axis][k];
             }
           return a;
         });
@@ -232,6 +253,7 @@ class Builder {
   std::span<const Vec3> centres_;
   std::vector<uint32_t>& ids_;
   int bins_;
+  uint32_t triangle_count_;  ///< ids below it are triangles
 };
 
 struct Flattener {
@@ -278,7 +300,7 @@ void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes,
     if (boxes[i].finite() && !boxes[i].empty()) prim_ids.push_back(i);
   stats_.primitives = boxes.size();
   if (!prim_ids.empty()) {
-    Builder builder(config_, boxes, centres, prim_ids);
+    Builder builder(config_, boxes, centres, prim_ids, geometry.triangle_count());
     const uint32_t n = static_cast<uint32_t>(prim_ids.size());
     std::unique_ptr<BuildNode> root = builder.build(0, n, 0, builder.bounds_of(0, n));
     nodes_.reserve(2 * prim_ids.size());

@@ -71,7 +71,9 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   cmd->add_option("--min-contribution", a.min_contribution,
                   "Skip secondary rays whose path weight is below this")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--accel", a.accel, "Acceleration structure (list, bvh, embree)")
+  cmd->add_option(
+         "--accel", a.accel,
+         "Acceleration structure: list, bvh, bvh4 (default), kdtree, octree, grid or embree")
       ->default_val(a.accel);
   cmd->add_option("--accel-opt", a.accel_opts,
                   "Structure setting NAME.KEY=VALUE, e.g. bvh.bins=32 (repeatable)");

@@ -18,7 +18,7 @@
 namespace whitted {
 
 struct RenderOptions {
-  std::string accel = "bvh";
+  std::string accel = "bvh4";
   AccelOptions accel_options;
   /// Also record each pixel's traversal cost (nodes visited + primitive tests
   /// over all rays of its samples' trees, averaged over samples; adaptive: a

@@ -205,7 +205,7 @@ TEST(RenderAccel, CostAovWritesAChannelAHeatmapAndADifference) {
   EXPECT_EQ(test::run_whitted({"render", scene, "-o", out, "--aov", "depthz", "-q"}).exit_code,
             kExitBadInput);
   EXPECT_EQ(
-      test::run_whitted({"render", scene, "-o", out, "--accel-opt", "bvh.binz=3", "-q"}).exit_code,
+      test::run_whitted({"render", scene, "-o", out, "--accel-opt", "bvh4.binz=3", "-q"}).exit_code,
       kExitBadInput);
 }
 
