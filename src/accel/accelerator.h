@@ -70,6 +70,30 @@ class SceneIntersector {
     Hit h{ray.tmax};
     return geometry_->intersect_unbounded(ray, h);
   }
+  /// occluded(), also setting `occluder` to the bounded primitive found when
+  /// the structure can name it (in-house ones; Embree's rtcOccluded1 cannot).
+  bool occluded_by(const Ray& ray, uint32_t& occluder) const {
+    occluder = kNoPrimitive;
+    const bool hit = std::visit(
+        [&](const auto& a) {
+          if constexpr (requires { a.occluded_by(ray, occluder); })
+            return a.occluded_by(ray, occluder);
+          else
+            return a.occluded(ray);
+        },
+        accel_);
+    if (hit) return true;
+    if (!geometry_->has_unbounded()) return false;
+    Hit h{ray.tmax};
+    return geometry_->intersect_unbounded(ray, h);
+  }
+  /// Whether bounded primitive `prim` alone occludes `ray`: the test every
+  /// structure runs on it, so when it does, occluded(ray) is true too.
+  bool occludes(uint32_t prim, const Ray& ray) const {
+    if (prim >= geometry_->bounded_count() || !is_traceable(ray)) return false;
+    Hit h{ray.tmax};
+    return geometry_->intersect(prim, ray, h);
+  }
   bool intersect(const Ray& ray, Hit& hit, TraversalStats& stats) const {
     bool found = std::visit([&](const auto& a) { return a.intersect(ray, hit, stats); }, accel_);
     if (geometry_->has_unbounded()) {

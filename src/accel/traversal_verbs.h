@@ -24,6 +24,14 @@ class TraversalVerbs {
     Hit h{ray.tmax};
     return self().template traverse<true, false>(ray, h, nullptr);
   }
+  /// occluded(), also naming the primitive found (a shadow cache's next guess).
+  bool occluded_by(const Ray& ray, uint32_t& occluder) const {
+    if (!is_traceable(ray)) return false;
+    Hit h{ray.tmax};
+    const bool hit = self().template traverse<true, false>(ray, h, nullptr);
+    if (hit) occluder = h.prim;
+    return hit;
+  }
   bool intersect(const Ray& ray, Hit& hit, TraversalStats& stats) const {
     if (!is_traceable(ray)) return false;
     return self().template traverse<false, true>(ray, hit, &stats);

@@ -42,7 +42,7 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
                {"reflection", c.of(RayKind::kReflection)},
                {"refraction", c.of(RayKind::kRefraction)},
                {"total", c.total()}};
-  j["hits"] = {{"camera", c.camera_hits}};
+  j["hits"] = {{"camera", c.camera_hits}, {"shadow_cache", c.shadow_cache_hits}};
   j["deepest_depth"] = c.deepest;
   j["mrays_per_s"] = mrays_per_second(r);
   json off = json::array();

@@ -53,6 +53,7 @@ RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
 
   plan.shadow_rays = plan.has_lights_and_geometry || !switches.on(Skip::kShadowRays);
   plan.back_light_shadow_rays = !switches.on(Skip::kBackLights);
+  plan.shadow_cache = switches.on(Skip::kShadowCache);
   // Transmissive materials reflect too (Fresnel, total internal reflection),
   // and the SPD's ray tree spawns a reflection ray from them whatever kr.
   plan.reflection = secondary && (plan.has_reflective || plan.has_transmissive ||
@@ -94,6 +95,8 @@ std::string RenderPlan::describe() const {
                         : "no transmissive material: no refraction, media or Fresnel");
   line(Skip::kBruteForce, !accel_reason.empty(),
        accel_reason.empty() ? "structure: " + accel : "list: " + accel_reason);
+  line(Skip::kShadowCache, shadow_cache && shadow_rays,
+       "a shadow ray first tests the primitive that last occluded its light in this tile");
   return o.str();
 }
 

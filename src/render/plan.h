@@ -12,21 +12,22 @@ namespace whitted {
 
 /// The skips, each with what switching it off makes the integrator do instead.
 enum class Skip : uint8_t {
-  kShadowRays,  ///< no light loop without lights or without geometry to occlude them
-  kBackLights,  ///< no shadow ray to a light behind the surface (n.l <= 0); off: traced, unused
-  kReflection,  ///< no reflection ray of zero weight; off: one at every hit below max depth
-  kRefraction,  ///< no refraction, medium tracking or Fresnel without transmission; off:
-                ///< the whole refraction path and a refraction ray at every hit
-  kBruteForce,  ///< no structure below kMinPrimitivesForStructure; off: the one asked for
+  kShadowRays,   ///< no light loop without lights or without geometry to occlude them
+  kBackLights,   ///< no shadow ray to a light behind the surface (n.l <= 0); off: traced, unused
+  kReflection,   ///< no reflection ray of zero weight; off: one at every hit below max depth
+  kRefraction,   ///< no refraction, medium tracking or Fresnel without transmission; off:
+                 ///< the whole refraction path and a refraction ray at every hit
+  kBruteForce,   ///< no structure below kMinPrimitivesForStructure; off: the one asked for
+  kShadowCache,  ///< a shadow ray first tests the light's last occluder; off: always traversed
   kCount,
 };
 
 inline constexpr std::array<const char*, size_t(Skip::kCount)> kSkipNames = {
-    "shadow-rays", "back-lights", "reflection", "refraction", "brute-force"};
+    "shadow-rays", "back-lights", "reflection", "refraction", "brute-force", "shadow-cache"};
 
 /// Which skips may be applied (all, unless switched off).
 struct PlanSwitches {
-  std::array<bool, size_t(Skip::kCount)> enabled{true, true, true, true, true};
+  std::array<bool, size_t(Skip::kCount)> enabled{true, true, true, true, true, true};
   bool on(Skip s) const { return enabled[size_t(s)]; }
   /// "reflection,back-lights" or "all"; throws InputError naming the option.
   static PlanSwitches parse_off(const std::string& list);
@@ -45,6 +46,7 @@ struct RenderPlan {
   bool zero_weight_reflection = false;  ///< reflection rays whatever kr
   bool refraction = true;               ///< the refraction path (per material: kt > 0)
   bool zero_weight_refraction = false;  ///< the refraction path at every hit
+  bool shadow_cache = true;             ///< per-light last occluder tested first
   std::string accel;                    ///< the structure actually used
   std::string accel_reason;             ///< why it differs from the one asked for, if it does
   PlanSwitches switches;

@@ -12,7 +12,8 @@ namespace whitted {
 struct RayCounters {
   std::array<uint64_t, static_cast<size_t>(RayKind::kCount)> rays{};
   uint64_t camera_hits = 0;
-  int deepest = 0;  ///< the largest depth any traced ray had (camera rays: 1)
+  uint64_t shadow_cache_hits = 0;  ///< shadow rays answered by their light's last occluder
+  int deepest = 0;                 ///< the largest depth any traced ray had (camera rays: 1)
 
   void count(RayKind k) { ++rays[static_cast<size_t>(k)]; }
   void reached(int depth) { deepest = depth > deepest ? depth : deepest; }
@@ -25,6 +26,7 @@ struct RayCounters {
   RayCounters& operator+=(const RayCounters& o) {
     for (size_t i = 0; i < rays.size(); ++i) rays[i] += o.rays[i];
     camera_hits += o.camera_hits;
+    shadow_cache_hits += o.shadow_cache_hits;
     reached(o.deepest);
     return *this;
   }

@@ -132,11 +132,13 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
           }
           if (stop_requested(options)) continue;
           bool abandoned = false;
+          ShadowCache shadow_cache;  // a tile's pixels are neighbours: they share occluders
           for (int y = y0; y < y1 && !abandoned; ++y) {
             abandoned = stop_requested(options);
             for (int x = x0; x < x1 && !abandoned; ++x) {
               const uint64_t pixel = static_cast<uint64_t>(y) * w + x;
               TraceContext ctx;
+              ctx.shadow_cache = &shadow_cache;
               Color sum(0.f);
               for (int s = 0; s < sampler.spp(); ++s) {
                 Vec2 off = sampler.sample(pixel, s);
@@ -183,11 +185,15 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
   tbb::parallel_for(tbb::blocked_range<int>(0, h + 1, 1), [&](const tbb::blocked_range<int>& r) {
     set_denormal_modes();
     for (int y = r.begin(); y != r.end(); ++y) {
+      // Per row, not per task: TBB's split of rows into tasks varies from run
+      // to run, and the cache-hit count in the stats must not.
+      ShadowCache shadow_cache;
       if (stop_requested(options)) return;
       // A corner row is needed by the pixel rows above and below it.
       const bool needed = !resumed(options, w, 0, w, std::max(y - 1, 0), std::min(y + 1, h));
       for (int x = 0; x <= w && needed; ++x) {
         TraceContext ctx;
+        ctx.shadow_cache = &shadow_cache;
         const Ray ray =
             scene.camera.generate(static_cast<float>(x) / w, static_cast<float>(y) / h, aspect);
         corners[y * cw + x] = integrator.trace_camera(ray, ctx);
@@ -206,6 +212,7 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
     AdaptivePixel lattice(depth);
     const double step = 1.0 / (lattice.side() - 1);
     for (int y = r.begin(); y != r.end(); ++y) {
+      ShadowCache shadow_cache;
       RayCounters& counters = row_counters[static_cast<size_t>(h + 1 + y)];
       if (resumed(options, w, 0, w, y, y + 1)) {
         copy_resumed(options, 0, w, y, y + 1, result);
@@ -217,6 +224,7 @@ void render_adaptive(const Scene& scene, const RenderOptions& options,
       for (int x = 0; x < w; ++x) {
         const size_t a = y * cw + x, b = a + cw;
         TraceContext ctx;
+        ctx.shadow_cache = &shadow_cache;
         const Color c = lattice.resolve(corners[a], corners[a + 1], corners[b], corners[b + 1],
                                         options.adaptive.threshold, [&](int i, int j) {
                                           const Ray ray = scene.camera.generate(

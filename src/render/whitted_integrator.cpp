@@ -104,11 +104,28 @@ Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, 
 }
 
 template <bool kCount>
-Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist,
+bool WhittedIntegrator<kCount>::shadow_occluded(const Ray& ray, size_t light,
+                                                TraceContext& ctx) const {
+  // The cost image measures traversals, so it never takes the cache's shortcut.
+  if (kCount || !ctx.shadow_cache || light >= ShadowCache::kLights) return occluded(ray, ctx);
+  uint32_t& cached = ctx.shadow_cache->occluder[light];
+  if (cached != kNoPrimitive && intersector_.occludes(cached, ray)) {
+    ++ctx.counters.shadow_cache_hits;
+    return true;
+  }
+  uint32_t by = kNoPrimitive;
+  if (!intersector_.occluded_by(ray, by)) return false;
+  if (by != kNoPrimitive) cached = by;
+  return true;
+}
+
+template <bool kCount>
+Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist, size_t light,
                                                TraceContext& ctx) const {
   ctx.counters.count(RayKind::kShadow);
   Ray r{origin, dir, spawn_tmin(), dist};
-  if (!scene_.settings.transmissive_shadows) return occluded(r, ctx) ? Color(0.f) : Color(1.f);
+  if (!scene_.settings.transmissive_shadows)
+    return shadow_occluded(r, light, ctx) ? Color(0.f) : Color(1.f);
   // Walk through transmissive occluders, attenuating by each one's kt.
   Color T(1.f);
   for (int crossings = 0; crossings < 64; ++crossings) {
@@ -160,7 +177,8 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
   Color c = ka * scene_.settings.ambient;
 
   if (plan_.shadow_rays) {
-    for (const Light& light : scene_.lights) {
+    for (size_t li = 0; li < scene_.lights.size(); ++li) {
+      const Light& light = scene_.lights[li];
       Vec3 l;
       float dist;
       Color L = light_arriving(light, s.p, l, dist);
@@ -172,7 +190,8 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       Vec3 o = spawn_origin(s, n, l);
       float shadow_dist =
           light.type == LightType::kDirectional ? kInfinity : glm::length(light.position - o);
-      Color T = transmittance(o, l, shadow_dist, ctx);
+      Color T =
+          transmittance(o, l, shadow_dist, plan_.shadow_cache ? li : ShadowCache::kLights, ctx);
       if (behind) continue;
       if (!(max_component(T) > 0.f)) continue;
       float spec = 0.f;

@@ -12,6 +12,8 @@
 #include "render/texture_sampler.h"
 #include "scene/scene.h"
 
+#include <array>
+
 namespace whitted {
 
 /// What one pixel's rays accumulate: rays by kind, and (when counting) the
@@ -19,6 +21,18 @@ namespace whitted {
 struct TraceContext {
   RayCounters counters;
   TraversalStats cost;
+  /// Per worker and tile (or row), shared by the tile's pixels: null for none.
+  struct ShadowCache* shadow_cache = nullptr;
+};
+
+/// POV-Ray's shadow cache: per light, the primitive that last occluded a shadow
+/// ray towards it. A neighbouring shadow ray tests it first and, when it
+/// occludes, needs no traversal. Only a hint: the answer is the traversal's
+/// either way (SceneIntersector::occludes), so pixels never depend on it.
+struct ShadowCache {
+  static constexpr size_t kLights = 16;  ///< lights beyond these are not cached
+  std::array<uint32_t, kLights> occluder;
+  ShadowCache() { occluder.fill(kNoPrimitive); }
 };
 
 /// kCount selects the counting traversal (the cost image); the plain
@@ -57,7 +71,8 @@ class WhittedIntegrator {
   Color texture_at(const Material& m, const Ray& ray, const Hit& hit, const SurfaceInfo& s,
                    float travelled) const;
   /// Fraction of the light that reaches `origin` along `dir` within `dist`.
-  Color transmittance(Vec3 origin, Vec3 dir, float dist, TraceContext& ctx) const;
+  Color transmittance(Vec3 origin, Vec3 dir, float dist, size_t light, TraceContext& ctx) const;
+  bool shadow_occluded(const Ray& ray, size_t light, TraceContext& ctx) const;
   /// Where a ray leaving surface point s in direction w starts (geometry/offset.h).
   Vec3 spawn_origin(const SurfaceInfo& s, Vec3 n, Vec3 w) const {
     return whitted::spawn_origin(numerics_, s.p, s.p_error, n, w);

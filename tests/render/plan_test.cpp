@@ -126,3 +126,59 @@ TEST(RenderPlan, UnknownSkipsAreAnError) {
 
 }  // namespace
 }  // namespace whitted
+
+namespace whitted {
+namespace {
+
+// The shadow cache answers a shadow ray from its light's last occluder when that
+// primitive occludes it; the answer must be the traversal's, for every structure,
+// with either sampler and any thread count, and the cache must actually answer.
+TEST(ShadowCache, AnswersShadowRaysWithoutChangingAPixel) {
+  // A row of spheres behind one another as seen from the point light: most
+  // shadow rays from the back ones are blocked by the same front sphere.
+  std::string objects;
+  for (int i = 0; i < 8; ++i)
+    objects += std::string(i ? "," : "") + R"({"type": "sphere", "center": [)" +
+               std::to_string(-2.0 + 0.6 * i) + R"(, 0, )" + std::to_string(-0.5 * i) +
+               R"(], "radius": 0.45, "material": "a"})";
+  // A floor they cast their shadows on.
+  objects += R"(, {"type": "triangle", "vertices": [[-9,-0.5,-9],[9,-0.5,-9],[9,-0.5,9]],
+      "material": "b"}, {"type": "triangle", "vertices": [[-9,-0.5,-9],[9,-0.5,9],[-9,-0.5,9]],
+      "material": "b"})";
+  std::string text = kDiffuseSpheres;
+  text.replace(text.find("%s"), 2, objects);
+  Scene s = test::load_scene_text(text);
+  // Lights from above, so the floor is largely in the spheres' shadows.
+  s.lights[0].position = Vec3(0.2f, 3.f, -1.f);
+  s.lights[1].direction = glm::normalize(Vec3(0.1f, -1.f, 0.05f));
+  s.image = {64, 48};
+  for (const char* accel : {"bvh", "bvh4", "kdtree", "octree", "grid", "list", "embree"}) {
+    for (const RenderOptions::Aa aa : {RenderOptions::Aa::kUniform, RenderOptions::Aa::kAdaptive}) {
+      RenderOptions o;
+      o.accel = accel;
+      o.aa = aa;
+      o.threads = 1;
+      const RenderResult on = render(s, o);
+      o.threads = 2;
+      const RenderResult on2 = render(s, o);
+      o.plan = PlanSwitches::parse_off("shadow-cache");
+      const RenderResult off = render(s, o);
+      const std::string what =
+          std::string(accel) + (aa == RenderOptions::Aa::kUniform ? " uniform" : " adaptive");
+      EXPECT_EQ(on.film.rgb, off.film.rgb) << what;
+      EXPECT_EQ(on2.film.rgb, off.film.rgb) << what;
+      EXPECT_EQ(on.counters.of(RayKind::kShadow), off.counters.of(RayKind::kShadow)) << what;
+      EXPECT_EQ(off.counters.shadow_cache_hits, 0u) << what;
+      // Tiles (rows) own their caches, so the count does not depend on threads.
+      EXPECT_EQ(on.counters.shadow_cache_hits, on2.counters.shadow_cache_hits) << what;
+      // Embree cannot name its occluder, and brute force has no traversal to save.
+      if (std::string(accel) == "embree" || std::string(accel) == "list")
+        EXPECT_EQ(on.counters.shadow_cache_hits, 0u) << what;
+      else
+        EXPECT_GE(on.counters.shadow_cache_hits, 20u) << what;  // 56-57 measured
+    }
+  }
+}
+
+}  // namespace
+}  // namespace whitted
