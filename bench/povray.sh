@@ -6,11 +6,11 @@
 # Also records each renderer's ray counts, so the workloads can be compared.
 # Installs POV-Ray (Debian package povray) when it is missing.
 # Writes bench/results/povray-SHA.csv and prints a Markdown table.
-# usage: bench/povray.sh [REPEATS] [ACCEL]   (default 5, bvh4)
+# usage: bench/povray.sh [REPEATS] [ACCEL]   (default 5, bvh8)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repeats=${1:-5}
-accel=${2:-bvh4}
+accel=${2:-bvh8}
 sha=$(git rev-parse --short HEAD)
 if ! command -v povray >/dev/null; then
   ./scripts/install-deps.sh --with-povray

@@ -5,11 +5,11 @@
 # `whitted bench` for the given structures. Writes bench/results/scaling-SHA.csv
 # (whitted bench's CSV) and prints ns per random and camera ray with the growth
 # from the smallest mesh of each family.
-# usage: bench/scaling.sh [REPS] [ACCELS]   (default 3, bvh4,embree)
+# usage: bench/scaling.sh [REPS] [ACCELS]   (default 3, bvh4,bvh8,embree)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 reps=${1:-3}
-accels=${2:-bvh4,embree}
+accels=${2:-bvh4,bvh8,embree}
 sha=$(git rev-parse --short HEAD)
 cmake --preset release >/dev/null
 cmake --build --preset release --target whitted >/dev/null

@@ -6,6 +6,8 @@ add_library(whitted_core STATIC
   accel/bvh.cpp
   accel/bvh_build.cpp
   accel/bvh4.cpp
+  accel/bvh8.cpp
+  accel/wide_bvh.cpp
   accel/embree_accel.cpp
   accel/grid.cpp
   accel/clip.cpp
@@ -86,5 +88,5 @@ set_target_properties(whitted PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINA
 
 # The wide BVH's vector pass must compute what the scalar watertight test
 # computes, lane for lane: neither may fuse a multiply-add, in any build.
-set_source_files_properties(accel/bvh4.cpp geometry/triangle.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(accel/bvh4.cpp accel/bvh8.cpp geometry/triangle.cpp PROPERTIES COMPILE_OPTIONS
                             -ffp-contract=off)

@@ -1,5 +1,6 @@
 #include "accel/accelerator.h"
 
+#include "accel/default_accelerator.h"
 #include "core/error.h"
 
 #include <set>
@@ -9,9 +10,20 @@ namespace whitted {
 
 namespace {
 
+template <class A>
+bool runs_here() {
+  if constexpr (requires { A::supported(); })
+    return A::supported();
+  else
+    return true;
+}
+
+/// The structures this CPU can run (bvh8 needs AVX2).
 template <class... Ts>
 std::vector<std::string> names_of(std::variant<Ts...>*) {
-  return {Ts::kName...};
+  std::vector<std::string> names;
+  ((runs_here<Ts>() ? names.push_back(Ts::kName) : void()), ...);
+  return names;
 }
 
 template <class A>
@@ -38,6 +50,10 @@ std::string name_list() {
 }
 
 }  // namespace
+
+std::string default_accelerator() {
+  return Bvh8::supported() ? Bvh8::kName : Bvh4::kName;
+}
 
 std::vector<std::string> accelerator_names() {
   return names_of(static_cast<Accelerator*>(nullptr));

@@ -6,13 +6,13 @@
 #include "accel/accel_options.h"
 #include "accel/accel_stats.h"
 #include "accel/bvh.h"
-#include "accel/bvh4.h"
 #include "accel/embree_accel.h"
 #include "accel/grid.h"
 #include "accel/kdtree.h"
 #include "accel/list.h"
 #include "accel/octree.h"
 #include "accel/traversal_stats.h"
+#include "accel/wide_bvh.h"
 #include "scene/geometry.h"
 
 #include <concepts>
@@ -38,7 +38,7 @@ concept AcceleratorType = requires(A a, const A ca, const Geometry& g, std::span
   { ca.stats() } -> std::same_as<AccelStats>;
 };
 
-using Accelerator = std::variant<ListAccel, Bvh, Bvh4, KdTree, Octree, Grid, EmbreeAccel>;
+using Accelerator = std::variant<ListAccel, Bvh, Bvh4, Bvh8, KdTree, Octree, Grid, EmbreeAccel>;
 
 /// Names accepted by `--accel`, in a stable order.
 std::vector<std::string> accelerator_names();

@@ -71,9 +71,9 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
   cmd->add_option("--min-contribution", a.min_contribution,
                   "Skip secondary rays whose path weight is below this")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option(
-         "--accel", a.accel,
-         "Acceleration structure: list, bvh, bvh4 (default), kdtree, octree, grid or embree")
+  cmd->add_option("--accel", a.accel,
+                  "Acceleration structure: list, bvh, bvh4, bvh8, kdtree, octree, grid or embree "
+                  "(default: bvh8 where the CPU has AVX2, else bvh4)")
       ->default_val(a.accel);
   cmd->add_option("--accel-opt", a.accel_opts,
                   "Structure setting NAME.KEY=VALUE, e.g. bvh.bins=32 (repeatable)");

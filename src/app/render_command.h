@@ -15,7 +15,7 @@ namespace whitted {
 struct RenderArgs {
   std::string scene;
   std::string output;
-  std::string accel = "bvh4";
+  std::string accel = default_accelerator();
   std::vector<std::string> accel_opts;  ///< NAME.KEY=VALUE
   std::string embree_spheres;           ///< native | user (shorthand for embree.spheres)
   std::string aov;                      ///< comma-separated AOV names (today: cost)

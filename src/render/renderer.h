@@ -4,6 +4,7 @@
 
 #include "accel/accel_options.h"
 #include "accel/accel_stats.h"
+#include "accel/default_accelerator.h"
 #include "render/adaptive_sampler.h"
 #include "render/film.h"
 #include "render/plan.h"
@@ -18,7 +19,7 @@
 namespace whitted {
 
 struct RenderOptions {
-  std::string accel = "bvh4";
+  std::string accel = default_accelerator();
   AccelOptions accel_options;
   /// Also record each pixel's traversal cost (nodes visited + primitive tests
   /// over all rays of its samples' trees, averaged over samples; adaptive: a

@@ -204,9 +204,10 @@ TEST(RenderAccel, CostAovWritesAChannelAHeatmapAndADifference) {
   EXPECT_EQ(heat.width, 48);
   EXPECT_EQ(test::run_whitted({"render", scene, "-o", out, "--aov", "depthz", "-q"}).exit_code,
             kExitBadInput);
-  EXPECT_EQ(
-      test::run_whitted({"render", scene, "-o", out, "--accel-opt", "bvh4.binz=3", "-q"}).exit_code,
-      kExitBadInput);
+  EXPECT_EQ(test::run_whitted(
+                {"render", scene, "-o", out, "--accel", "bvh4", "--accel-opt", "bvh4.binz=3", "-q"})
+                .exit_code,
+            kExitBadInput);
 }
 
 }  // namespace

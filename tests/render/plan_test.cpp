@@ -74,7 +74,8 @@ TEST(RenderPlan, NoStructureWithoutBoundedPrimitivesAndNoShadowRaysWithoutLights
   // Measured: a structure beats brute force from one small primitive up, so
   // only a scene of planes goes without one.
   const Scene few = test::load_scene_text(diffuse_spheres(3));
-  EXPECT_EQ(render_with(test::load_scene_text(diffuse_spheres(1)), "").plan.accel, "bvh4");
+  EXPECT_EQ(render_with(test::load_scene_text(diffuse_spheres(1)), "").plan.accel,
+            default_accelerator());
   std::string planes = kDiffuseSpheres;
   planes.replace(planes.find("%s"), 2,
                  R"({"type": "plane", "point": [0,-1,0], "normal": [0,1,0], "material": "a"})");
@@ -83,7 +84,7 @@ TEST(RenderPlan, NoStructureWithoutBoundedPrimitivesAndNoShadowRaysWithoutLights
   EXPECT_EQ(on.plan.accel, "list");
   EXPECT_FALSE(on.plan.accel_reason.empty());
   const RenderResult off = render_with(flat, "brute-force");
-  EXPECT_EQ(off.plan.accel, "bvh4");
+  EXPECT_EQ(off.plan.accel, default_accelerator());
   EXPECT_EQ(off.film.rgb, on.film.rgb);
 
   Scene dark = few;
