@@ -6,6 +6,7 @@
 
 #include "accel/bvh.h"
 
+#include <emmintrin.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
@@ -37,18 +38,23 @@ struct BuildNode {
 
 /// Per-bin primitive boxes, centroid boxes and counts. Only the first `bins`
 /// entries are initialised: a node never pays for the capacity it does not use.
-struct BinBox {  // trivially constructible, unlike Aabb: set up only when used
-  Vec3 lo, hi;
+struct BinBox {   // trivially constructible, unlike Aabb: set up only when used
+  __m128 lo, hi;  // x, y, z and an unused lane: one SSE min and max per extension
   void reset() {
-    lo = Vec3(kInfinity);
-    hi = Vec3(-kInfinity);
+    lo = _mm_set1_ps(kInfinity);
+    hi = _mm_set1_ps(-kInfinity);
   }
-  void extend(Vec3 l, Vec3 h) {
-    lo = glm::min(lo, l);
-    hi = glm::max(hi, h);
+  void extend(__m128 l, __m128 h) {
+    lo = _mm_min_ps(lo, l);
+    hi = _mm_max_ps(hi, h);
   }
   void extend(const BinBox& b) { extend(b.lo, b.hi); }
-  Aabb aabb() const { return {lo, hi}; }
+  Aabb aabb() const {
+    alignas(16) float l[4], h[4];
+    _mm_store_ps(l, lo);
+    _mm_store_ps(h, hi);
+    return {Vec3(l[0], l[1], l[2]), Vec3(h[0], h[1], h[2])};
+  }
 };
 static_assert(std::is_trivially_default_constructible_v<BinBox>);
 
@@ -119,7 +125,10 @@ class Builder {
       left_bounds = bounds_of(begin, mid);
       right_bounds = bounds_of(mid, end);
     } else {
-      Bins bins = bin(begin, end, centre_box);
+      // Small nodes bin coarser: initialising and sweeping 16 bins per axis
+      // cost more there than the finer split positions gain.
+      const int nb = std::clamp(static_cast<int>(n / 2), std::min(4, bins_), bins_);
+      Bins bins = bin(begin, end, centre_box, nb);
       float best_cost = kInfinity;
       int best_axis = -1, best_split = 0;
       for (int axis = 0; axis < 3; ++axis) {
@@ -130,7 +139,7 @@ class Builder {
         std::array<float, kMaxBins> right_tests{};
         Aabb acc;
         uint32_t cnt = 0, tris = 0;
-        for (int b = bins_ - 1; b > 0; --b) {
+        for (int b = nb - 1; b > 0; --b) {
           acc.extend(bins.box[axis][b].aabb());
           cnt += bins.count[axis][b];
           tris += bins.triangles[axis][b];
@@ -140,7 +149,7 @@ class Builder {
         }
         acc = Aabb{};
         cnt = tris = 0;
-        for (int b = 0; b < bins_ - 1; ++b) {
+        for (int b = 0; b < nb - 1; ++b) {
           acc.extend(bins.box[axis][b].aabb());
           cnt += bins.count[axis][b];
           tris += bins.triangles[axis][b];
@@ -157,16 +166,16 @@ class Builder {
       const float split_cost = cfg_.traversal_cost + cfg_.intersection_cost * best_cost / area;
       if (best_axis < 0) return node;
       uint32_t node_triangles = 0;
-      for (int b = 0; b < bins_; ++b) node_triangles += bins.triangles[best_axis][b];
+      for (int b = 0; b < nb; ++b) node_triangles += bins.triangles[best_axis][b];
       const float leaf_cost = cfg_.intersection_cost * tests(n, node_triangles);
       if (n <= static_cast<uint32_t>(cfg_.max_leaf_size) && leaf_cost <= split_cost) return node;
-      const float lo = centre_box.lo[best_axis], scale = bins_ / extent[best_axis];
+      const float lo = centre_box.lo[best_axis], scale = nb / extent[best_axis];
       auto it = std::partition(ids_.begin() + begin, ids_.begin() + end, [&](uint32_t id) {
-        return bin_index(centres_[id][best_axis], lo, scale) < best_split;
+        return bin_index(centres_[id][best_axis], lo, scale, nb) < best_split;
       });
       mid = static_cast<uint32_t>(it - ids_.begin());
       node->axis = best_axis;
-      for (int b = 0; b < bins_; ++b) {
+      for (int b = 0; b < nb; ++b) {
         RangeBounds& side = b < best_split ? left_bounds : right_bounds;
         side.box.extend(bins.box[best_axis][b].aabb());
         side.centres.extend(bins.centres[best_axis][b].aabb());
@@ -183,38 +192,48 @@ class Builder {
   }
 
  private:
-  int bin_index(float c, float lo, float scale) const {
+  static int bin_index(float c, float lo, float scale, int nb) {
     int b = static_cast<int>((c - lo) * scale);
-    return std::clamp(b, 0, bins_ - 1);
+    return std::clamp(b, 0, nb - 1);
   }
 
-  void bin_range(uint32_t begin, uint32_t end, const Aabb& cb, Bins& out) const {
+  void bin_range(uint32_t begin, uint32_t end, const Aabb& cb, int nb, Bins& out) const {
     float scale[3];
     bool active[3];
     for (int axis = 0; axis < 3; ++axis) {
       const float extent = cb.hi[axis] - cb.lo[axis];
       active[axis] = extent > 0.f;
-      scale[axis] = active[axis] ? bins_ / extent : 0.f;
+      scale[axis] = active[axis] ? nb / extent : 0.f;
     }
+    const __m128 lo = _mm_setr_ps(cb.lo.x, cb.lo.y, cb.lo.z, 0.f);
+    const __m128 scale4 = _mm_setr_ps(scale[0], scale[1], scale[2], 0.f);
     for (uint32_t i = begin; i < end; ++i) {
       const uint32_t id = ids_[i];
       const Vec3 c = centres_[id];
       const Aabb& box = boxes_[id];
+      const __m128 c4 = _mm_setr_ps(c.x, c.y, c.z, 0.f);
+      const __m128 box_lo = _mm_setr_ps(box.lo.x, box.lo.y, box.lo.z, 0.f);
+      const __m128 box_hi = _mm_setr_ps(box.hi.x, box.hi.y, box.hi.z, 0.f);
+      // bin_index's arithmetic for the three axes at once (truncation as its cast).
+      alignas(16) int32_t raw[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(raw),
+                      _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(c4, lo), scale4)));
+      const uint32_t triangle = id < triangle_count_;
       for (int axis = 0; axis < 3; ++axis) {
         if (!active[axis]) continue;
-        const int b = bin_index(c[axis], cb.lo[axis], scale[axis]);
-        out.box[axis][b].extend(box.lo, box.hi);
-        out.centres[axis][b].extend(c, c);
+        const int b = std::clamp(raw[axis], 0, nb - 1);
+        out.box[axis][b].extend(box_lo, box_hi);
+        out.centres[axis][b].extend(c4, c4);
         ++out.count[axis][b];
-        out.triangles[axis][b] += id < triangle_count_;
+        out.triangles[axis][b] += triangle;
       }
     }
   }
 
-  Bins empty_bins() const {
+  static Bins empty_bins(int nb) {
     Bins b;
     for (int axis = 0; axis < 3; ++axis)
-      for (int k = 0; k < bins_; ++k) {
+      for (int k = 0; k < nb; ++k) {
         b.box[axis][k].reset();
         b.centres[axis][k].reset();
         b.count[axis][k] = 0;
@@ -223,22 +242,22 @@ class Builder {
     return b;
   }
 
-  Bins bin(uint32_t begin, uint32_t end, const Aabb& cb) const {
+  Bins bin(uint32_t begin, uint32_t end, const Aabb& cb, int nb) const {
     if (end - begin < kParallelBinSize) {
-      Bins b = empty_bins();
-      bin_range(begin, end, cb, b);
+      Bins b = empty_bins(nb);
+      bin_range(begin, end, cb, nb, b);
       return b;
     }
     // Box unions and counts are exact, so the reduction order cannot change the result.
     return tbb::parallel_reduce(
-        tbb::blocked_range<uint32_t>(begin, end, 16384), empty_bins(),
+        tbb::blocked_range<uint32_t>(begin, end, 16384), empty_bins(nb),
         [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
-          bin_range(r.begin(), r.end(), cb, acc);
+          bin_range(r.begin(), r.end(), cb, nb, acc);
           return acc;
         },
-        [this](Bins a, const Bins& b) {
+        [nb](Bins a, const Bins& b) {
           for (int axis = 0; axis < 3; ++axis)
-            for (int k = 0; k < bins_; ++k) {
+            for (int k = 0; k < nb; ++k) {
               a.box[axis][k].extend(b.box[axis][k]);
               a.centres[axis][k].extend(b.centres[axis][k]);
               a.count[axis][k] += b.count[axis][k];
@@ -285,6 +304,10 @@ struct Flattener {
   }
 };
 
+size_t count_nodes(const BuildNode& b) {
+  return 1 + (b.left ? count_nodes(*b.left) + count_nodes(*b.right) : 0);
+}
+
 }  // namespace
 
 void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes,
@@ -303,12 +326,11 @@ void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes,
     Builder builder(config_, boxes, centres, prim_ids, geometry.triangle_count());
     const uint32_t n = static_cast<uint32_t>(prim_ids.size());
     std::unique_ptr<BuildNode> root = builder.build(0, n, 0, builder.bounds_of(0, n));
-    nodes_.reserve(2 * prim_ids.size());
+    nodes_.reserve(count_nodes(*root));  // exact: no shrink (and copy) afterwards
     Flattener f{nodes_, stats_, config_, root->box.half_area()};
     f.flatten(*root, 1);
     stats_.sah_cost = f.sah;
     stats_.references = prim_ids.size();
-    nodes_.shrink_to_fit();
     leaf_prims_.resize(prim_ids.size());
     for (size_t i = 0; i < prim_ids.size(); ++i) {
       BvhLeafPrim& lp = leaf_prims_[i];

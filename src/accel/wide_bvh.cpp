@@ -39,7 +39,9 @@ void WideBvh<N>::build(const Geometry& geometry, std::span<const Aabb> boxes,
   stats_.name = kName;
   if (!binary.nodes().empty()) {
     nodes_.reserve(binary.nodes().size() / 2 + 1);
-    blocks_.reserve(binary.leaf_prims().size() / 2 + 1);
+    size_t blocks = 0;
+    for (const BvhNode& n : binary.nodes()) blocks += (n.count + 3u) / 4u;
+    blocks_.reserve(blocks);
     nodes_.emplace_back();
     collapse(binary.nodes(), binary.leaf_prims(), 0, 0);
   }
