@@ -69,6 +69,15 @@ void AccelOptions::reject_unread(const std::string& accel) const {
                        k.substr(prefix.size()) + "'");
 }
 
+void AccelOptions::reject_other_structures(const std::string& used) const {
+  for (const auto& [k, v] : values_) {
+    const std::string structure = k.substr(0, k.find('.'));
+    if (structure != used)
+      throw InputError("--accel-opt " + k + "=" + v + ": the render uses " + used + ", not " +
+                       structure + " (add --accel " + structure + ")");
+  }
+}
+
 void AccelOptions::reject_unknown_structures(const std::set<std::string>& known) const {
   for (const auto& [k, v] : values_)
     if (!known.count(k.substr(0, k.find('.'))))

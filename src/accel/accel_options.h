@@ -38,6 +38,9 @@ class AccelOptions {
   void reject_unread(const std::string& accel) const;
   /// Throws InputError naming any option addressed to a structure not in `known`.
   void reject_unknown_structures(const std::set<std::string>& known) const;
+  /// For a command that builds one structure: an option naming another would
+  /// silently do nothing, so it is an InputError naming both.
+  void reject_other_structures(const std::string& used) const;
 
  private:
   const std::string* find(const std::string& accel, const std::string& key) const;

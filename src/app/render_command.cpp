@@ -144,6 +144,10 @@ RenderJob prepare_render(const RenderArgs& a) {
     throw InputError("--accel: render takes one structure");
   AccelOptions accel_options;
   for (const std::string& o : a.accel_opts) accel_options.set(o);
+  accel_options.reject_other_structures(a.accel);
+  if (!a.embree_spheres.empty() && a.accel != EmbreeAccel::kName)
+    throw InputError("--embree-spheres: the render uses " + a.accel +
+                     ", not embree (add --accel embree)");
   if (!a.embree_spheres.empty()) accel_options.set("embree", "spheres", a.embree_spheres);
   bool cost = false;
   if (!a.aov.empty()) {

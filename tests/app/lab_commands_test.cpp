@@ -208,6 +208,15 @@ TEST(RenderAccel, CostAovWritesAChannelAHeatmapAndADifference) {
                 {"render", scene, "-o", out, "--accel", "bvh4", "--accel-opt", "bvh4.binz=3", "-q"})
                 .exit_code,
             kExitBadInput);
+  // An option for a structure the render does not build would do nothing: an error.
+  EXPECT_EQ(test::run_whitted(
+                {"render", scene, "-o", out, "--accel", "grid", "--accel-opt", "bvh.bins=8", "-q"})
+                .exit_code,
+            kExitBadInput);
+  EXPECT_EQ(test::run_whitted(
+                {"render", scene, "-o", out, "--accel", "bvh", "--embree-spheres", "user", "-q"})
+                .exit_code,
+            kExitBadInput);
 }
 
 }  // namespace
