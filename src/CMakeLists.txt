@@ -5,6 +5,7 @@ add_library(whitted_core STATIC
   accel/accelerator.cpp
   accel/bvh.cpp
   accel/bvh_build.cpp
+  accel/sbvh_build.cpp
   accel/bvh4.cpp
   accel/bvh8.cpp
   accel/wide_bvh.cpp

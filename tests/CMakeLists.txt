@@ -6,6 +6,7 @@ add_executable(whitted_tests
   accel/conformance_test.cpp
   accel/list_test.cpp
   accel/structure_edge_cases_test.cpp
+  accel/tri4_test.cpp
   app/lab_commands_test.cpp
   app/app_test.cpp
   app/bad_corpus_test.cpp
@@ -41,6 +42,9 @@ add_executable(whitted_tests
   stress/stress_test.cpp
   test_util.cpp
 )
+# The vector pass is checked against the scalar test lane for lane: as in
+# src/CMakeLists.txt, neither may fuse a multiply-add.
+set_source_files_properties(accel/tri4_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(whitted_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(whitted_tests PRIVATE whitted_core whitted_warnings GTest::gtest_main)
 target_compile_definitions(whitted_tests PRIVATE

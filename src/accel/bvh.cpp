@@ -10,6 +10,9 @@ Bvh::Config Bvh::Config::from(const AccelOptions& o, const char* name, Config c)
   c.intersection_cost =
       static_cast<float>(o.get_double(name, "intersection_cost", c.intersection_cost, 1e-6, 1e6));
   c.leaf_block = o.get_int(name, "leaf_block", c.leaf_block, 1, 16);
+  c.spatial_splits = o.get_bool(name, "spatial_splits", c.spatial_splits);
+  c.split_budget = static_cast<float>(o.get_double(name, "split_budget", c.split_budget, 0.0, 4.0));
+  c.split_alpha = static_cast<float>(o.get_double(name, "split_alpha", c.split_alpha, 0.0, 1.0));
   o.reject_unread(name);
   return c;
 }

@@ -48,6 +48,11 @@ class Bvh : public TraversalVerbs<Bvh> {
     /// Primitives tested together: the SAH counts a leaf of n as ceil(n / leaf_block)
     /// tests (Embree's block-aware SAH), so wide leaves fill their lanes.
     int leaf_block = 1;
+    /// Spatial splits (SBVH, sbvh_build.cpp): slower to build, fewer overlapping
+    /// boxes on meshes with long or unevenly sized triangles.
+    bool spatial_splits = false;
+    float split_budget = 0.5f;  ///< duplicate references allowed, per primitive
+    float split_alpha = 1e-5f;  ///< child overlap, as a share of the root's area, that tries one
     /// Reads `name.KEY` options over `defaults` (bvh4 collapses a tree built with
     /// the same knobs).
     static Config from(const AccelOptions& options, const char* name, Config defaults);

@@ -4,7 +4,7 @@
 // so that a node's first child is the next node. The tree depends only on the
 // input, never on the thread count.
 
-#include "accel/bvh.h"
+#include "accel/build_node.h"
 
 #include <emmintrin.h>
 #include <tbb/blocked_range.h>
@@ -28,13 +28,6 @@ constexpr uint32_t kParallelTaskSize = 4096;  ///< subtrees at least this big be
 constexpr uint32_t kParallelBinSize = 65536;  ///< nodes at least this big bin in parallel
 constexpr int kMedianSplitDepth =
     48;  ///< below it, split at the object median: depth stays bounded
-
-struct BuildNode {
-  Aabb box;
-  uint32_t begin = 0, end = 0;
-  int axis = 0;
-  std::unique_ptr<BuildNode> left, right;
-};
 
 /// Per-bin primitive boxes, centroid boxes and counts. Only the first `bins`
 /// entries are initialised: a node never pays for the capacity it does not use.
@@ -323,9 +316,14 @@ void Bvh::build(const Geometry& geometry, std::span<const Aabb> boxes,
     if (boxes[i].finite() && !boxes[i].empty()) prim_ids.push_back(i);
   stats_.primitives = boxes.size();
   if (!prim_ids.empty()) {
-    Builder builder(config_, boxes, centres, prim_ids, geometry.triangle_count());
-    const uint32_t n = static_cast<uint32_t>(prim_ids.size());
-    std::unique_ptr<BuildNode> root = builder.build(0, n, 0, builder.bounds_of(0, n));
+    std::unique_ptr<BuildNode> root;
+    if (config_.spatial_splits) {
+      root = build_spatial_split_tree(config_, geometry, boxes, prim_ids);
+    } else {
+      Builder builder(config_, boxes, centres, prim_ids, geometry.triangle_count());
+      const uint32_t n = static_cast<uint32_t>(prim_ids.size());
+      root = builder.build(0, n, 0, builder.bounds_of(0, n));
+    }
     nodes_.reserve(count_nodes(*root));  // exact: no shrink (and copy) afterwards
     Flattener f{nodes_, stats_, config_, root->box.half_area()};
     f.flatten(*root, 1);

@@ -47,7 +47,9 @@ bool wide_traverse(const WideView<N>& v, const Ray& ray, Hit& hit, TraversalStat
         const Tri4Block& b = v.blocks[bi];
         // Triangles come first in a leaf: a block whose first lane is not one has none.
         const bool any_triangle = b.prim[0] < triangles;
-        unsigned lanes_left = !any_triangle ? 0u : filter ? tri4_candidates(b, rb) : 0xFu;
+        unsigned lanes_left = !any_triangle ? 0u
+                              : filter      ? tri4_candidates<kAnyHit>(b, rb, hit.t)
+                                            : 0xFu;
         if (kCount)
           for (int lane = 0; lane < 4; ++lane)
             stats->tests += b.prim[lane] != Tri4Block::kEmptyLane;

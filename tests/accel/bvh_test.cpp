@@ -178,6 +178,73 @@ TEST(Bvh, ConfigComesFromAccelOptionsAndRejectsTypos) {
   EXPECT_THROW(AccelOptions().set("bins=3"), InputError);
 }
 
+/// Long thin triangles crossing each other at random angles, the case spatial
+/// splits are for: their boxes overlap wherever they are cut by object splits.
+Geometry splinters(int count) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-10.f, 10.f), w(0.01f, 0.05f);
+  std::vector<std::array<Vec3, 3>> tris;
+  for (int i = 0; i < count; ++i) {
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    tris.push_back({a, b, a + Vec3(w(rng), w(rng), 0.f)});
+  }
+  return triangles(tris);
+}
+
+TEST(Bvh, SpatialSplitsListLongTrianglesTwiceAndLowerTheSah) {
+  Geometry g = splinters(2000);
+  const Bvh object = build(g);
+  Bvh::Config c;
+  c.spatial_splits = true;
+  c.split_budget = 1.f;
+  const Bvh spatial = build(g, c);
+  EXPECT_EQ(object.stats().references, 2000u);
+  EXPECT_GT(spatial.stats().references, 2000u);
+  EXPECT_LE(spatial.stats().references, 4000u) << "the budget bounds the duplicates";
+  // Measured: 742 -> 663 (these needles cross the whole scene; a budget of 4 reaches 640).
+  EXPECT_LT(spatial.stats().sah_cost, 0.95 * object.stats().sah_cost);
+  expect_well_formed(spatial, g);
+  // No leaf lists a primitive twice.
+  for (const BvhNode& n : spatial.nodes()) {
+    if (!n.is_leaf()) continue;
+    std::set<uint32_t> seen;
+    for (uint32_t i = n.index; i < n.index + n.count; ++i)
+      EXPECT_TRUE(seen.insert(spatial.leaf_prims()[i].prim).second);
+  }
+  c.split_budget = 0.f;
+  EXPECT_EQ(build(g, c).stats().references, 2000u) << "no budget, no duplicates";
+}
+
+TEST(Bvh, SpatialSplitTreeHitsWhatBruteForceHits) {
+  Geometry g = splinters(3000);
+  Bvh::Config c;
+  c.spatial_splits = true;
+  const Bvh bvh = build(g, c);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-12.f, 12.f), bary(0.f, 0.5f);
+  std::uniform_int_distribution<uint32_t> pick(0, g.triangle_count() - 1);
+  int hits = 0;
+  for (int i = 0; i < 5000; ++i) {
+    // Aimed at a point of a random needle: most rays hit one.
+    const glm::uvec3 t = g.tri_indices[pick(rng)];
+    const Vec3 p0 = g.positions[t.x], p1 = g.positions[t.y], p2 = g.positions[t.z];
+    const Vec3 o(u(rng), u(rng), u(rng)),
+        target = p0 + bary(rng) * (p1 - p0) + bary(rng) * (p2 - p0);
+    const Ray ray{o, target - o};
+    Hit expected{kInfinity}, got{kInfinity};
+    const PreparedRay pr(ray);
+    for (uint32_t p = 0; p < g.triangle_count(); ++p) g.intersect(p, pr, expected);
+    const bool hit = bvh.intersect(ray, got);
+    ASSERT_EQ(hit, expected.t != kInfinity) << "ray " << i;
+    hits += hit;
+    if (hit) {
+      EXPECT_EQ(got.prim, expected.prim) << "ray " << i;
+      EXPECT_EQ(got.t, expected.t) << "ray " << i;
+    }
+  }
+  EXPECT_GT(hits, 4000);
+}
+
 TEST(Bvh, BuildDoesNotDependOnTheThreadCount) {
   Scene s = load_scene(test::source_path("scenes/whitted1980.json"));
   std::vector<BvhNode> one, two;
@@ -191,6 +258,25 @@ TEST(Bvh, BuildDoesNotDependOnTheThreadCount) {
   nodes_with(2, two);
   ASSERT_EQ(one.size(), two.size());
   EXPECT_EQ(0, std::memcmp(one.data(), two.data(), one.size() * sizeof(BvhNode)));
+}
+
+TEST(Bvh, SpatialSplitBuildDoesNotDependOnTheThreadCount) {
+  // Big enough for parallel subtrees; the budget is split between them.
+  Geometry g = splinters(20000);
+  Bvh::Config c;
+  c.spatial_splits = true;
+  std::vector<BvhNode> nodes[2];
+  std::vector<uint32_t> prims[2];
+  for (int threads : {1, 2})
+    tbb::task_arena(threads).execute([&] {
+      Bvh bvh = build(g, c);
+      nodes[threads - 1].assign(bvh.nodes().begin(), bvh.nodes().end());
+      for (const BvhLeafPrim& p : bvh.leaf_prims()) prims[threads - 1].push_back(p.prim);
+    });
+  ASSERT_EQ(nodes[0].size(), nodes[1].size());
+  EXPECT_EQ(0, std::memcmp(nodes[0].data(), nodes[1].data(), nodes[0].size() * sizeof(BvhNode)));
+  EXPECT_EQ(prims[0], prims[1]);
+  EXPECT_GT(prims[0].size(), 20000u);
 }
 
 }  // namespace

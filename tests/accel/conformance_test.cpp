@@ -3,6 +3,7 @@
 // refraction and random rays; Embree agrees on nearly all of them.
 
 #include "accel/accelerator.h"
+#include "accel/default_accelerator.h"
 #include "lab/cross_check.h"
 #include "scene/io/load.h"
 #include "test_util.h"
@@ -77,6 +78,30 @@ TEST_P(Conformance, EveryInHouseStructureIsIdenticalToList) {
   }
 }
 
+/// Options that make every binary and wide BVH build with spatial splits.
+AccelOptions spatial_splits() {
+  AccelOptions o;
+  for (const char* name : {"bvh", "bvh4", "bvh8"})
+    o.set(std::string(name) + ".spatial_splits=true");
+  return o;
+}
+
+TEST_P(Conformance, SpatialSplitTreesAreIdenticalToList) {
+  Scene scene = load();
+  CheckOptions opt;
+  opt.rays = 30000;
+  opt.accel_options = spatial_splits();
+  const SceneIntersector reference(scene.geometry, build_accelerator("list", scene.geometry));
+  const std::vector<RaySet> sets = check_ray_sets(scene, reference, opt);
+  for (const std::string& name : accelerator_names()) {
+    if (name != "bvh" && name != "bvh4" && name != "bvh8") continue;
+    CheckResult r = cross_check(scene, sets, name, "list", opt);
+    EXPECT_GT(r.rays, 20000u);
+    EXPECT_EQ(r.disagree, 0u) << name << ": first at "
+                              << (r.examples.empty() ? "" : r.examples[0].kind);
+  }
+}
+
 TEST_P(Conformance, EmbreeAgreesOnNearlyEveryRay) {
   Scene scene = load();
   CheckOptions opt;
@@ -108,6 +133,10 @@ TEST_P(SharedMeshConformance, AgainstListAndEmbree) {
   CheckResult vs_list = cross_check(scene, sets, "bvh", "list", opt);
   EXPECT_EQ(vs_list.disagree, 0u);
   EXPECT_GT(vs_list.rays, 500u);
+  CheckOptions split = opt;
+  split.accel_options = spatial_splits();
+  CheckResult split_vs_list = cross_check(scene, sets, default_accelerator(), "list", split);
+  EXPECT_EQ(split_vs_list.disagree, 0u) << "spatial splits";
   CheckResult vs_embree = cross_check(scene, sets, "bvh", "embree", opt);
   EXPECT_GE(double(vs_embree.agree) / double(vs_embree.rays), 0.9999);
 }
@@ -157,6 +186,10 @@ TEST_P(SpdConformance, EveryInHouseStructureIsIdenticalToList) {
     CheckResult r = cross_check(scene, sets, name, "list", opt);
     EXPECT_EQ(r.disagree, 0u) << name << " on " << GetParam();
   }
+  CheckOptions split = opt;
+  split.accel_options = spatial_splits();
+  CheckResult r = cross_check(scene, sets, default_accelerator(), "list", split);
+  EXPECT_EQ(r.disagree, 0u) << "spatial splits on " << GetParam();
 }
 
 TEST_P(SpdConformance, EmbreeDisagreementsAreAllExplainedByTheOracle) {
