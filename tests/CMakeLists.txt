@@ -5,6 +5,7 @@ add_executable(whitted_tests
   accel/bvh_test.cpp
   accel/conformance_test.cpp
   accel/list_test.cpp
+  accel/packet_test.cpp
   accel/structure_edge_cases_test.cpp
   accel/tri4_test.cpp
   app/lab_commands_test.cpp

@@ -64,6 +64,27 @@ class SceneIntersector {
     if (geometry_->has_unbounded()) found |= geometry_->intersect_unbounded(ray, hit);
     return found;
   }
+  /// Closest hits of up to kMaxPacket rays traced together where the
+  /// structure has a packet traversal (bvh4, bvh8), else one by one: the same
+  /// answers as intersect() per ray. Bit i of the result: ray i hit.
+  unsigned intersect_packet(std::span<const Ray> rays, std::span<Hit> hits) const {
+    unsigned found = std::visit(
+        [&](const auto& a) -> unsigned {
+          if constexpr (requires { a.intersect_packet(rays, hits); }) {
+            return a.intersect_packet(rays, hits);
+          } else {
+            unsigned f = 0;
+            for (size_t i = 0; i < rays.size(); ++i)
+              if (a.intersect(rays[i], hits[i])) f |= 1u << i;
+            return f;
+          }
+        },
+        accel_);
+    if (geometry_->has_unbounded())
+      for (size_t i = 0; i < rays.size(); ++i)
+        if (geometry_->intersect_unbounded(rays[i], hits[i])) found |= 1u << i;
+    return found;
+  }
   bool occluded(const Ray& ray) const {
     if (std::visit([&](const auto& a) { return a.occluded(ray); }, accel_)) return true;
     if (!geometry_->has_unbounded()) return false;

@@ -67,4 +67,9 @@ template bool traverse_bvh4<true, false>(const WideView<4>&, const Ray&, Hit&, T
 template bool traverse_bvh4<false, true>(const WideView<4>&, const Ray&, Hit&, TraversalStats*);
 template bool traverse_bvh4<true, true>(const WideView<4>&, const Ray&, Hit&, TraversalStats*);
 
+unsigned traverse_bvh4_packet(const WideView<4>& view, const Ray* rays, Hit* hits,
+                              unsigned active) {
+  return wide_traverse_packet<4>(view, rays, hits, active);
+}
+
 }  // namespace whitted

@@ -92,4 +92,9 @@ template bool traverse_bvh8<true, false>(const WideView<8>&, const Ray&, Hit&, T
 template bool traverse_bvh8<false, true>(const WideView<8>&, const Ray&, Hit&, TraversalStats*);
 template bool traverse_bvh8<true, true>(const WideView<8>&, const Ray&, Hit&, TraversalStats*);
 
+unsigned traverse_bvh8_packet(const WideView<8>& view, const Ray* rays, Hit* hits,
+                              unsigned active) {
+  return wide_traverse_packet<8>(view, rays, hits, active);
+}
+
 }  // namespace whitted

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -197,6 +198,20 @@ void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+namespace {
+
+/// Embree asserts (and aborts: Debian builds it with assertions) on a ray
+/// outside its RayK::valid(): a NaN or infinite component, or an origin or
+/// direction component beyond FLT_LARGE (kMaxCoordinate). Such rays are misses
+/// here, as untraceable rays are for every in-house structure.
+bool embree_can_trace(const Ray& ray) {
+  return is_traceable(ray) && !(max_component(abs(ray.org)) > kMaxCoordinate) &&
+         !(max_component(abs(ray.dir)) > kMaxCoordinate) && !std::isnan(ray.tmin) &&
+         !std::isnan(ray.tmax);
+}
+
+}  // namespace
+
 float EmbreeAccel::start(const Ray& ray) const {
   if (config_.self_epsilon <= 0) return ray.tmin;
   const float reach = static_cast<float>(config_.self_epsilon) * max_component(abs(ray.org));
@@ -204,7 +219,7 @@ float EmbreeAccel::start(const Ray& ray) const {
 }
 
 bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {
-  if (!scene_) return false;
+  if (!scene_ || !embree_can_trace(ray) || std::isnan(hit.t)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -222,7 +237,7 @@ bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {
 }
 
 bool EmbreeAccel::occluded(const Ray& ray) const {
-  if (!scene_) return false;
+  if (!scene_ || !embree_can_trace(ray)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r{ray.org.x, ray.org.y, ray.org.z, start(ray), ray.dir.x, ray.dir.y,

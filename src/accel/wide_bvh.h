@@ -43,6 +43,11 @@ bool traverse_bvh4(const WideView<4>& view, const Ray& ray, Hit& hit, TraversalS
 template <bool kAnyHit, bool kCount>
 bool traverse_bvh8(const WideView<8>& view, const Ray& ray, Hit& hit, TraversalStats* stats);
 
+/// Rays traced together by intersect_packet.
+inline constexpr int kMaxPacket = 8;
+unsigned traverse_bvh4_packet(const WideView<4>& view, const Ray* rays, Hit* hits, unsigned active);
+unsigned traverse_bvh8_packet(const WideView<8>& view, const Ray* rays, Hit* hits, unsigned active);
+
 template <int N>
 class WideBvh : public TraversalVerbs<WideBvh<N>> {
  public:
@@ -61,6 +66,21 @@ class WideBvh : public TraversalVerbs<WideBvh<N>> {
   /// Throws InputError when the CPU cannot run it (see supported()).
   void build(const Geometry& geometry, std::span<const Aabb> boxes, std::span<const Vec3> centres);
   AccelStats stats() const { return stats_; }
+
+  /// Closest hits of up to kMaxPacket rays walked through the tree together
+  /// (coherent camera rays): the same answers as intersect() ray by ray.
+  /// Bit i of the result: ray i hit.
+  unsigned intersect_packet(std::span<const Ray> rays, std::span<Hit> hits) const {
+    unsigned active = 0;
+    for (size_t i = 0; i < rays.size() && i < size_t(kMaxPacket); ++i)
+      if (is_traceable(rays[i])) active |= 1u << i;
+    if (nodes_.empty() || active == 0) return 0;
+    const WideView<N> view{nodes_.data(), nodes_.size(), blocks_.data(), geometry_, has_others_};
+    if constexpr (N == 4)
+      return traverse_bvh4_packet(view, rays.data(), hits.data(), active);
+    else
+      return traverse_bvh8_packet(view, rays.data(), hits.data(), active);
+  }
 
  private:
   friend class TraversalVerbs<WideBvh<N>>;

@@ -8,7 +8,9 @@
 
 #include "accel/wide_bvh.h"
 
+#include <algorithm>
 #include <cmath>
+#include <new>
 #include <utility>
 
 namespace whitted {
@@ -110,6 +112,110 @@ bool wide_traverse(const WideView<N>& v, const Ray& ray, Hit& hit, TraversalStat
       if (sp == 0) return found;
       cur = stack[--sp];
       if (cur.t <= hit.t * kConservativeSlack) break;
+    }
+  }
+}
+
+/// Closest hits of up to kMaxPacket rays traced together through one walk of
+/// the tree (a packet, for coherent camera rays): each node's boxes are tested
+/// for every ray of the packet still there, each leaf for every ray that
+/// entered it. The per-ray box tests, culling and primitive tests are those
+/// of wide_traverse, so each ray gets its own answer; the packet shares the
+/// node loads and the walk. Bit i of the result: ray i hit.
+template <int N>
+unsigned wide_traverse_packet(const WideView<N>& v, const Ray* rays, Hit* hit, unsigned active) {
+  using L = Lanes<N>;
+  // Constructed only for the active rays (no default constructors).
+  alignas(64) unsigned char prepared_storage[kMaxPacket][sizeof(PreparedRay)];
+  alignas(64) unsigned char lanes_storage[kMaxPacket][sizeof(typename L::Ray)];
+  const PreparedRay* rb[kMaxPacket] = {};
+  const typename L::Ray* lanes[kMaxPacket] = {};
+  const Geometry& g = *v.geometry;
+  const uint32_t triangles = g.triangle_count();
+  unsigned filtered = 0;  ///< rays whose leaves take the vector pass (as wide_traverse)
+  for (unsigned m = active; m; m &= m - 1) {
+    const int r = __builtin_ctz(m);
+    rb[r] = new (prepared_storage[r]) PreparedRay(rays[r]);
+    lanes[r] = new (lanes_storage[r]) typename L::Ray(rays[r], *rb[r]);
+    if (g.numerics != Numerics::kTextbook && std::isfinite(rb[r]->sz)) filtered |= 1u << r;
+  }
+  struct Entry {
+    uint32_t child;
+    uint32_t count;
+    unsigned rays;  ///< the packet's rays that entered it
+    float t;        ///< the nearest of their entry distances
+  };
+  Entry stack[(N - 1) * 96];
+  int sp = 0;
+  Entry cur{0, 0, active, -kInfinity};
+  unsigned found = 0;
+  for (;;) {
+    if (cur.count > 0) {
+      for (unsigned m = cur.rays; m; m &= m - 1) {
+        const int r = __builtin_ctz(m);
+        for (uint32_t bi = cur.child; bi < cur.child + cur.count; ++bi) {
+          const Tri4Block& b = v.blocks[bi];
+          const bool any_triangle = b.prim[0] < triangles;
+          unsigned lanes_left = !any_triangle          ? 0u
+                                : (filtered >> r & 1u) ? tri4_candidates<false>(b, *rb[r], hit[r].t)
+                                                       : 0xFu;
+          for (; lanes_left; lanes_left &= lanes_left - 1) {
+            const int lane = __builtin_ctz(lanes_left);
+            const uint32_t prim = b.prim[lane];
+            if (prim >= triangles) continue;
+            const Vec3 v0(b.v[0][0][lane], b.v[0][1][lane], b.v[0][2][lane]);
+            const Vec3 v1(b.v[1][0][lane], b.v[1][1][lane], b.v[1][2][lane]);
+            const Vec3 v2(b.v[2][0][lane], b.v[2][1][lane], b.v[2][2][lane]);
+            if (g.intersect_triangle_at(prim, v0, v1, v2, *rb[r], hit[r])) found |= 1u << r;
+          }
+          if (v.has_others && b.prim[3] >= triangles)
+            for (int lane = 0; lane < 4; ++lane) {
+              const uint32_t prim = b.prim[lane];
+              if (prim < triangles || prim == Tri4Block::kEmptyLane) continue;
+              if (g.intersect(prim, *rb[r], hit[r])) found |= 1u << r;
+            }
+        }
+      }
+    } else {
+      const WideNode<N>& n = v.nodes[cur.child];
+      unsigned child_rays[N] = {};
+      float nearest[N];  // over the packet's rays: children are visited nearest first
+      for (float& x : nearest) x = kInfinity;
+      alignas(32) float t[N];
+      unsigned entered = 0;
+      for (unsigned m = cur.rays; m; m &= m - 1) {
+        const int r = __builtin_ctz(m);
+        unsigned hm = L::hits(n, *lanes[r], hit[r].t * kConservativeSlack, t) & n.valid;
+        entered |= hm;
+        for (; hm; hm &= hm - 1) {
+          const int i = __builtin_ctz(hm);
+          child_rays[i] |= 1u << r;
+          nearest[i] = std::min(nearest[i], t[i]);
+        }
+      }
+      if (entered != 0) {
+        Entry hits[N];
+        int k = 0;
+        for (; entered; entered &= entered - 1) {
+          const int i = __builtin_ctz(entered);
+          hits[k++] = {n.child[i], n.count[i], child_rays[i], nearest[i]};
+        }
+        for (int a = 1; a < k; ++a)
+          for (int b = a; b > 0 && hits[b].t < hits[b - 1].t; --b) std::swap(hits[b], hits[b - 1]);
+        for (int a = k - 1; a > 0; --a) stack[sp++] = hits[a];
+        cur = hits[0];
+        continue;
+      }
+    }
+    for (;;) {
+      if (sp == 0) return found;
+      cur = stack[--sp];
+      // A ray whose hit is nearer than every ray's entry here is done with it.
+      for (unsigned m = cur.rays; m; m &= m - 1) {
+        const int r = __builtin_ctz(m);
+        if (!(cur.t <= hit[r].t * kConservativeSlack)) cur.rays &= ~(1u << r);
+      }
+      if (cur.rays != 0) break;
     }
   }
 }

@@ -14,7 +14,8 @@ namespace whitted {
 
 namespace {
 
-const char* const kKinds[] = {"camera", "shadow", "secondary", "random"};
+const char* const kKinds[] = {"camera", "shadow",         "secondary",
+                              "random", "camera_packets", "secondary_packets"};
 
 nlohmann::json row_json(const BenchRow& r) {
   nlohmann::json j{{"accel", r.accel},
@@ -112,6 +113,8 @@ int run_bench(const BenchArgs& a) {
           k("camera").nodes_per_ray + k("camera").tests_per_ray,
           k("random").nodes_per_ray + k("random").tests_per_ray,
           row.stride > 1 ? "  (every n-th ray)" : "");
+      std::printf("        in packets of %d: camera %.2f, secondary %.2f Mrays/s\n", kMaxPacket,
+                  k("camera_packets").mrays_per_s(), k("secondary_packets").mrays_per_s());
       if (row.embree_medium_build_ms > 0)
         std::printf("        embree MEDIUM build %.1f ms\n", row.embree_medium_build_ms);
       j["results"].push_back(row_json(row));

@@ -22,10 +22,35 @@ struct Counted {
   TraversalStats stats;
 };
 
+/// The camera (and secondary) rays again, traced kMaxPacket consecutive rays
+/// (neighbours in a row of a tile, and their reflections) at a time where the
+/// structure can (SceneIntersector::intersect_packet).
+constexpr const char* kCameraPackets = "camera_packets";
+constexpr const char* kSecondaryPackets = "secondary_packets";
+
 /// Traces every stride-th ray of `set`; returns the hit (or occluded) count.
 template <bool kCount>
 Counted trace(const SceneIntersector& is, const RaySet& set, size_t stride) {
   const size_t n = (set.rays.size() + stride - 1) / stride;
+  if (!kCount && set.name.ends_with("_packets") && stride == 1)
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, (n + kMaxPacket - 1) / kMaxPacket, 128), Counted{},
+        [&](const tbb::blocked_range<size_t>& r, Counted acc) {
+          _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+          _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+          for (size_t p = r.begin(); p != r.end(); ++p) {
+            const size_t first = p * kMaxPacket, count = std::min<size_t>(kMaxPacket, n - first);
+            Hit hits[kMaxPacket];
+            for (size_t i = 0; i < count; ++i) hits[i] = Hit{set.rays[first + i].tmax};
+            acc.hits += static_cast<uint64_t>(__builtin_popcount(is.intersect_packet(
+                std::span(set.rays).subspan(first, count), std::span(hits, count))));
+          }
+          return acc;
+        },
+        [](Counted a, const Counted& b) {
+          a.hits += b.hits;
+          return a;
+        });
   return tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, n, 1024), Counted{},
       [&](const tbb::blocked_range<size_t>& r, Counted acc) {
@@ -93,6 +118,10 @@ BenchResult run_bench(const Scene& scene, const std::vector<std::string>& accels
     // BENCH_RAYS.md's reference counts are for one million incoherent rays.
     sets[3] = random_rays(
         scene, opt.rays == "standard" && opt.size == 1024 ? 1000000 : sets[0].rays.size());
+    sets.push_back(sets[0]);
+    sets.back().name = kCameraPackets;
+    sets.push_back(sets[2]);
+    sets.back().name = kSecondaryPackets;
     for (const RaySet& s : sets) result.ray_counts[s.name] = s.rays.size();
 
     std::vector<SceneIntersector> intersectors;

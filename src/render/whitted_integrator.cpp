@@ -77,10 +77,17 @@ Color WhittedIntegrator<kCount>::texture_at(const Material& m, const Ray& ray, c
 
 template <bool kCount>
 Color WhittedIntegrator<kCount>::trace_camera(const Ray& ray, TraceContext& ctx) const {
+  Hit hit{ray.tmax};
+  const bool found = intersect(ray, hit, ctx);
+  return shade_camera(ray, hit, found, ctx);
+}
+
+template <bool kCount>
+Color WhittedIntegrator<kCount>::shade_camera(const Ray& ray, const Hit& hit, bool found,
+                                              TraceContext& ctx) const {
   ctx.counters.count(RayKind::kCamera);
   ctx.counters.reached(1);
-  Hit hit{ray.tmax};
-  if (!intersect(ray, hit, ctx)) return scene_.settings.background;
+  if (!found) return scene_.settings.background;
   ++ctx.counters.camera_hits;
   return shade(ray, hit, 1, Color(1.f), 0.f, MediumStack{}, ctx);
 }

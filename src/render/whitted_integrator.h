@@ -48,6 +48,9 @@ class WhittedIntegrator {
 
   /// Radiance along a camera ray (depth 1, weight 1, in air).
   Color trace_camera(const Ray& ray, TraceContext& ctx) const;
+  /// trace_camera for a ray already intersected (`hit` from
+  /// SceneIntersector::intersect_packet; `found`: it hit): the same radiance.
+  Color shade_camera(const Ray& ray, const Hit& hit, bool found, TraceContext& ctx) const;
 
  private:
   bool intersect(const Ray& ray, Hit& hit, TraceContext& ctx) const {
