@@ -10,7 +10,11 @@
 
 #include <immintrin.h>
 
+// Every header wide_traverse.h uses, included before the pragmas: a header
+// first included between them would have its inline functions built for AVX2.
+#include <algorithm>
 #include <cmath>
+#include <new>
 #include <utility>
 
 #if defined(__clang__)

@@ -137,7 +137,7 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
             abandoned = stop_requested(options);
             // Runs of up to kMaxPacket neighbouring pixels: their camera rays
             // (sample s of each) are intersected together where the structure
-            // has a packet traversal (+26-31 % on camera rays, bench), then
+            // has a packet traversal (+26-33 % on camera rays, bench), then
             // shaded one by one in pixel order. The cost image traces alone.
             const int run = kCount ? 1 : kMaxPacket;
             for (int xr = x0; xr < x1 && !abandoned; xr += run) {
