@@ -31,7 +31,8 @@ static_assert(sizeof(Tri4Block) == 160);
 /// so a cleared bit is a lane intersect_triangle rejects too. The scalar test
 /// then decides each kept lane. The distance pass pays for shadow rays, which
 /// leave a surface and meet its neighbouring triangles behind their origin:
-/// measured +3 % shadow, -4 % camera and -3 % random rays on bunny and dragon.
+/// +4 % on shadow rays (interleaved A/B, bunny and dragon); closest-hit rays
+/// measured 3-4 % slower with it, so only any-hit traversals ask for it.
 template <bool kDistance>
 inline unsigned tri4_candidates(const Tri4Block& b, const PreparedRay& r, float tmax) {
   // The transformed vertices are the scalar test's floats exactly (same
