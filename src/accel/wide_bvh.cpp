@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
+#include <stdexcept>
+#include <string>
 
 namespace whitted {
 
@@ -59,6 +62,10 @@ uint32_t WideBvh<N>::pack_leaf(std::span<const BvhLeafPrim> prims, uint8_t& bloc
   const uint32_t triangles = geometry_->triangle_count();
   // Triangles first, so the blocks the vector pass sees are full.
   BvhLeafPrim sorted[256];
+  // Builds make leaves of at most max_leaf_size (<= 255) primitives; a bigger
+  // one would be a builder bug, never an overrun here.
+  if (prims.size() > std::size(sorted))
+    throw std::logic_error("WideBvh: leaf of " + std::to_string(prims.size()) + " primitives");
   size_t n = 0;
   for (const BvhLeafPrim& p : prims)
     if (p.prim < triangles) sorted[n++] = p;
