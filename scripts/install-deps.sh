@@ -9,6 +9,7 @@ packages=(
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
   libtinygltf-dev libglm-dev libtbb-dev nlohmann-json3-dev libcli11-dev
   libtinyobjloader-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libdraco-dev libmeshoptimizer-dev
   fonts-dejavu-core
 )
 

@@ -66,6 +66,8 @@ add_library(whitted_core STATIC
   scene/builder.cpp
   scene/geometry.cpp
   scene/limits.cpp
+  scene/pbr.cpp
+  image/tonemap.cpp
   scene/scene.cpp
   scene/shapes.cpp
   scene/io/gltf_loader.cpp

@@ -29,6 +29,7 @@ add_executable(whitted_tests
   render/adaptive_sampler_test.cpp
   render/nonfinite_test.cpp
   render/plan_test.cpp
+  render/real_scenes_test.cpp
   render/render_test.cpp
   render/resume_test.cpp
   render/sampler_test.cpp

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "image/heatmap.h"
 #include "image/image_io.h"
+#include "image/tonemap.h"
 #include "render/fingerprint.h"
 #include "render/reference.h"
 #include "scene/io/load.h"
@@ -39,6 +40,25 @@ std::string recorded_command_line(const std::string& command_line) {
   while (in >> word)
     if (word != "--partial" && word != "--resume") out += (out.empty() ? "" : " ") + word;
   return out;
+}
+
+/// Warns when more than 5 % of the pixels the camera sees come out of the PNG
+/// display transform at full white in some channel.
+void warn_if_clipped(const RenderResult& result, Tonemap op) {
+  const Film& f = result.film;
+  const size_t n = static_cast<size_t>(f.width) * f.height;
+  size_t covered = 0, clipped = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!result.covered.empty() && !result.covered[i]) continue;
+    ++covered;
+    const Color c = tonemap(Color(f.rgb[3 * i], f.rgb[3 * i + 1], f.rgb[3 * i + 2]), op);
+    if (max_component(c) >= 254.5f / 255.f) ++clipped;
+  }
+  if (covered > 0 && clipped * 20 > covered)
+    std::fprintf(stderr,
+                 "warning: %.1f %% of the covered pixels clip to white in 8-bit output; lower "
+                 "--exposure or choose a --tonemap\n",
+                 100.0 * static_cast<double>(clipped) / static_cast<double>(covered));
 }
 
 }  // namespace
@@ -119,6 +139,20 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
                   "offsets) or textbook (Moller-Trumbore, naive sphere, fixed 1e-4 epsilon)")
       ->check(CLI::IsMember({"robust", "rtg6", "textbook"}))
       ->default_val(a.numerics);
+  cmd->add_option("--exposure", a.exposure,
+                  "Exposure in stops: the image is scaled by 2^EV (EXR too); default the "
+                  "scene's render.exposure, else 0")
+      ->check(CLI::Range(-64.0, 64.0));
+  cmd->add_option("--tonemap", a.tonemap,
+                  "PNG display transform: " + tonemap_names() +
+                      " (default: pbr-neutral for glTF files, as glTF viewers; else the "
+                      "scene's render.tonemap, else clamp)")
+      ->check(CLI::IsMember({"clamp", "reinhard", "aces", "agx", "pbr-neutral"}));
+  cmd->add_option("--default-lights", a.default_lights,
+                  "For glTF, OBJ and PLY files without lights: camera (a headlight, a key "
+                  "light placed from the camera, and ambient) or none")
+      ->check(CLI::IsMember({"camera", "none"}))
+      ->default_val(a.default_lights);
   cmd->add_flag("-q,--quiet", a.quiet, "No progress bar and no summary line");
   cmd->add_option("--progress", a.progress,
                   "Progress on stderr: bar (on a terminal), lines ('rendering: 12/300' per "
@@ -196,7 +230,10 @@ RenderJob prepare_render(const RenderArgs& a) {
     throw InputError("--max-depth: deeper than " + std::to_string(limits.depth) +
                      " (the limit depth; raise it with --limit depth=N)");
   load_options.camera = a.camera;
+  load_options.default_lights = a.default_lights != "none";
   Scene scene = load_scene(a.scene, load_options);
+  if (a.exposure != kUnsetExposure) scene.settings.exposure = a.exposure;
+  if (!a.tonemap.empty()) scene.settings.tonemap = a.tonemap;
   for (const std::string& w : scene.warnings.messages)
     std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (a.width > 0) scene.image.width = a.width;
@@ -318,6 +355,13 @@ int run_render(const RenderArgs& a) {
   meta.render_time_s = result.render_s;
   meta.build_time_ms = result.build_s * 1e3;
   meta.rays_traced = result.counters.total();
+  meta.exposure_ev = scene.settings.exposure;
+  meta.tonemap = parse_tonemap(scene.settings.tonemap).value_or(Tonemap::kClamp);
+  if (scene.settings.exposure != 0.0) {
+    const float scale = static_cast<float>(std::exp2(scene.settings.exposure));
+    for (float& v : result.film.rgb) v *= scale;
+  }
+  warn_if_clipped(result, meta.tonemap);
   std::vector<NamedChannel> aovs;
   std::vector<float> versus_cost, cost_diff;
   if (cost) {

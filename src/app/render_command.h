@@ -12,6 +12,8 @@
 
 namespace whitted {
 
+inline constexpr double kUnsetExposure = -1e308;
+
 struct RenderArgs {
   std::string scene;
   std::string output;
@@ -39,6 +41,9 @@ struct RenderArgs {
   std::string plan_off;             ///< RenderPlan skips switched off, comma-separated, or "all"
   std::string numerics = "robust";  ///< robust | rtg6 | textbook (NUMERICS.md baselines)
   std::vector<std::string> limits;  ///< NAME=VALUE (scene/limits.h)
+  double exposure = kUnsetExposure;  ///< stops; unset: the scene's render.exposure
+  std::string tonemap;               ///< PNG display transform; empty: the scene's, else clamp
+  std::string default_lights = "camera";  ///< camera | none
   std::string command_line;
 };
 

@@ -87,6 +87,8 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
     spec.attribute("whitted:threads", meta.threads);
     spec.attribute("whitted:buildTimeMs", static_cast<float>(meta.build_time_ms));
     spec.attribute("whitted:raysTraced", std::to_string(meta.rays_traced));
+    if (meta.exposure_ev != 0.0)
+      spec.attribute("whitted:exposure", static_cast<float>(meta.exposure_ev));
   } else {
     spec.attribute("oiio:ColorSpace", "sRGB");
   }
@@ -104,8 +106,17 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
     }
     if (exr) return out.write_image(OIIO::TypeDesc::FLOAT, film.rgb.data());
     std::vector<uint8_t> bytes(film.rgb.size());
-    for (size_t i = 0; i < bytes.size(); ++i)
-      bytes[i] = static_cast<uint8_t>(std::lround(linear_to_srgb(film.rgb[i]) * 255.f));
+    if (meta.tonemap == Tonemap::kClamp) {
+      for (size_t i = 0; i < bytes.size(); ++i)
+        bytes[i] = static_cast<uint8_t>(std::lround(linear_to_srgb(film.rgb[i]) * 255.f));
+    } else {
+      for (size_t i = 0; i + 2 < bytes.size(); i += 3) {
+        const Color c =
+            tonemap(Color(film.rgb[i], film.rgb[i + 1], film.rgb[i + 2]), meta.tonemap);
+        for (int k = 0; k < 3; ++k)
+          bytes[i + k] = static_cast<uint8_t>(std::lround(linear_to_srgb(c[k]) * 255.f));
+      }
+    }
     return out.write_image(OIIO::TypeDesc::UINT8, bytes.data());
   });
 }

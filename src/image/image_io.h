@@ -4,6 +4,7 @@
 // sRGB-encoded 8-bit. Writes go to a temporary file in the same folder that is
 // renamed over the target, so an existing image is never replaced by a partial one.
 
+#include "image/tonemap.h"
 #include "render/film.h"
 
 #include <map>
@@ -25,6 +26,8 @@ struct ImageMetadata {
   double render_time_s = 0.0;
   double build_time_ms = 0.0;
   uint64_t rays_traced = 0;
+  double exposure_ev = 0.0;          ///< already applied to the film (recorded only)
+  Tonemap tonemap = Tonemap::kClamp;  ///< applied to PNG output before the sRGB curve
 };
 
 /// True for the extensions write_image understands (.exr, .png).

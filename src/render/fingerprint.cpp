@@ -74,6 +74,9 @@ uint64_t render_fingerprint(const Scene& scene, const RenderOptions& options) {
   h(g.positions);
   h(g.vertex_normals);
   h(g.vertex_uvs);
+  h(g.vertex_uvs1);
+  h(g.vertex_colors);
+  h(g.vertex_tangents);
   h(g.tri_indices);
   h(g.tri_material);
   h(g.tri_object);
@@ -106,6 +109,30 @@ uint64_t render_fingerprint(const Scene& scene, const RenderOptions& options) {
     h(m.absorption);
     h(m.specular_model);
     h(m.diffuse_texture);
+    h(m.emission);
+    h(m.emission_texture);
+    h(m.normal_texture);
+    h(m.normal_scale);
+    h(m.alpha_mode);
+    h(m.alpha);
+    h(m.alpha_cutoff);
+    h(m.alpha_from_diffuse_texture);
+    h(m.alpha_texture);
+    h(m.double_sided);
+    h(m.pbr.has_value());
+    if (m.pbr) {
+      const PbrParams& p = *m.pbr;
+      h(p.base_color);
+      h(p.metallic);
+      h(p.roughness);
+      h(p.transmission);
+      h(p.ior);
+      h(p.thickness);
+      h(p.attenuation_color);
+      h(p.attenuation_distance);
+      h(p.metallic_roughness_texture);
+      h(p.transmission_texture);
+    }
   }
   for (const Texture& t : scene.textures) {
     h(t.kind);
@@ -119,6 +146,7 @@ uint64_t render_fingerprint(const Scene& scene, const RenderOptions& options) {
     h(t.srgb);
     h(t.uv_matrix);
     h(t.flip_v);
+    h(t.uv_set);
     h(t.checker_a);
     h(t.checker_b);
     h(t.checker_size);

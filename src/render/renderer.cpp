@@ -114,6 +114,7 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
   std::vector<RayCounters> tile_counters(static_cast<size_t>(tiles));
   std::vector<NonFinite> tile_nonfinite(static_cast<size_t>(tiles));
   if (kCount) result.cost.assign(static_cast<size_t>(w) * h, 0.f);
+  result.covered.assign(static_cast<size_t>(w) * h, 1);
   std::atomic<int> done{0};
   tbb::parallel_for(
       tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
@@ -174,6 +175,7 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
                                 tile_nonfinite[static_cast<size_t>(tile)].checked(
                                     sum[i] * inv_spp, pixel, scene.settings.error_color));
                 counters += ctx[i].counters;
+                result.covered[pixel] = ctx[i].counters.camera_hits > 0;
                 if (kCount) result.cost[pixel] = static_cast<float>(ctx[i].cost.cost()) * inv_spp;
               }
             }
@@ -284,6 +286,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   const int w = scene.image.width, h = scene.image.height;
   RenderResult result{.film = Film(w, h),
                       .cost = {},
+                      .covered = {},
                       .counters = {},
                       .plan = make_plan(scene, options.accel, options.plan),
                       .aa = options.aa,

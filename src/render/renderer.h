@@ -53,6 +53,9 @@ struct RenderOptions {
 struct RenderResult {
   Film film;
   std::vector<float> cost;  ///< per pixel, row-major; empty unless options.cost
+  /// Per pixel, row-major: 1 where a camera ray hit something. Uniform sampling
+  /// only (empty for adaptive); resumed pixels count as covered.
+  std::vector<uint8_t> covered;
   RayCounters counters;
   RenderPlan plan;
   RenderOptions::Aa aa = RenderOptions::Aa::kUniform;  ///< the sampling used

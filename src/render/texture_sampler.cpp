@@ -55,7 +55,7 @@ struct TextureSampler::Impl {
   OIIO::TextureSystem* system = nullptr;
   std::vector<OIIO::TextureSystem::TextureHandle*> handles;
   std::vector<OIIO::TextureOpt> options;
-  std::vector<int> channels;
+  std::vector<int> channels;  ///< read from the image: 1 (grey), 2 (grey, alpha), 3 or 4
   std::vector<char> srgb;  ///< integer images the loader calls colour are sRGB-encoded
   std::vector<std::unique_ptr<OIIO::Filesystem::IOMemReader>> proxies;
   ~Impl() {
@@ -100,8 +100,7 @@ TextureSampler::TextureSampler(const Scene& scene)
       throw InputError(t.file + ": cannot read texture" + (err.empty() ? "" : " (" + err + ")") +
                        " referenced by " + t.referenced_by);
     }
-    // Grey (with or without alpha) reads one channel; colour reads RGB, never alpha.
-    im.channels[i] = spec->nchannels >= 3 ? 3 : 1;
+    im.channels[i] = std::clamp(spec->nchannels, 1, 4);
     const OIIO::TypeDesc::BASETYPE base = OIIO::TypeDesc::BASETYPE(spec->format.basetype);
     im.srgb[i] = t.srgb && (base == OIIO::TypeDesc::UINT8 || base == OIIO::TypeDesc::UINT16);
     im.handles[i] = im.system->get_texture_handle(name);
@@ -117,24 +116,29 @@ TextureSampler::TextureSampler(const Scene& scene)
 
 TextureSampler::~TextureSampler() = default;
 
-Color TextureSampler::lookup(uint32_t index, Vec2 uv, float width, const DVec3& world) const {
+glm::vec4 TextureSampler::lookup_rgba(uint32_t index, Vec2 uv, float width,
+                                      const DVec3& world) const {
   const Texture& t = scene_.textures[index];
   const glm::vec3 m = t.uv_matrix * glm::vec3(uv, 1.f);
-  if (t.kind == TextureKind::kChecker) return checker(t, Vec2(m), world);
+  if (t.kind == TextureKind::kChecker) return glm::vec4(checker(t, Vec2(m), world), 1.f);
   const Impl& im = *impl_;
   const float s = m.x, tt = t.flip_v ? 1.f - m.y : m.y;
   // An isotropic footprint: the filter width of a ray cone (RTG ch. 20).
   const float d = std::isfinite(width) ? width : 0.f;
   OIIO::TextureOpt opt = im.options[index];
-  float rgb[3] = {0.f, 0.f, 0.f};
+  const int nc = im.channels[index];
+  float v[4] = {0.f, 0.f, 0.f, 1.f};
   if (!im.system->texture(im.handles[index], im.system->get_perthread_info(), opt, s, tt, d, 0.f,
-                          0.f, d, im.channels[index], rgb))
-    return Color(1.f, 0.f, 1.f);  // opened at start, so this is a cache failure: show it
-  if (im.channels[index] == 1) rgb[1] = rgb[2] = rgb[0];
-  Color c(rgb[0], rgb[1], rgb[2]);
+                          0.f, d, nc, v))
+    return glm::vec4(1.f, 0.f, 1.f, 1.f);  // opened at start, so this is a cache failure: show it
+  glm::vec4 c;
+  if (nc <= 2)
+    c = glm::vec4(v[0], v[0], v[0], nc == 2 ? v[1] : 1.f);
+  else
+    c = glm::vec4(v[0], v[1], v[2], nc == 4 ? v[3] : 1.f);
   // Decoded after filtering: cheaper, and the difference is below 8-bit steps
-  // except across sharp high-contrast edges.
-  if (im.srgb[index]) c = Color(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
+  // except across sharp high-contrast edges. Alpha is linear in every format.
+  if (im.srgb[index]) c = glm::vec4(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b), c.a);
   return c;
 }
 

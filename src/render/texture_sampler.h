@@ -22,7 +22,11 @@ class TextureSampler {
   /// Linear RGB of texture `index` at texture coordinates `uv`, filtered over a
   /// footprint `width` wide in uv units (0: the finest level); `world` places
   /// world-space checkers.
-  Color lookup(uint32_t index, Vec2 uv, float width, const DVec3& world) const;
+  Color lookup(uint32_t index, Vec2 uv, float width, const DVec3& world) const {
+    return Color(lookup_rgba(index, uv, width, world));
+  }
+  /// lookup() with the image's alpha (1 for images without one, and checkers).
+  glm::vec4 lookup_rgba(uint32_t index, Vec2 uv, float width, const DVec3& world) const;
 
  private:
   struct Impl;

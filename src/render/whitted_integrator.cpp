@@ -60,19 +60,101 @@ WhittedIntegrator<kCount>::WhittedIntegrator(const Scene& scene,
     cone_angle_ = pixel_spread;
   else
     cone_width_ = pixel_spread;
+  for (const Material& m : scene.materials) {
+    any_cutout_ = any_cutout_ || m.has_cutout();
+    any_see_through_ = any_see_through_ || m.has_cutout() || !m.double_sided;
+  }
 }
 
 template <bool kCount>
-Color WhittedIntegrator<kCount>::texture_at(const Material& m, const Ray& ray, const Hit& hit,
-                                            const SurfaceInfo& s, float travelled) const {
-  const TexCoord tc = intersector_.geometry().texcoord(hit, s);
+glm::vec4 WhittedIntegrator<kCount>::texture_at(int32_t index, const Ray& ray, const Hit& hit,
+                                                const SurfaceInfo& s, float travelled) const {
+  const Texture& t = scene_.textures[static_cast<size_t>(index)];
+  const TexCoord tc = intersector_.geometry().texcoord(hit, s, t.uv_set);
   const float length = travelled + hit.t * glm::length(ray.dir);
   // The cone's cross-section, stretched by the slant of the surface (capped at 8x).
   const float cos_theta = std::abs(glm::dot(glm::normalize(ray.dir), s.n_outward));
   const float footprint = (cone_width_ + cone_angle_ * length) / std::max(cos_theta, 0.125f);
   const DVec3 world = DVec3(s.p) + scene_.origin;
-  return textures_->lookup(static_cast<uint32_t>(m.diffuse_texture), tc.uv,
-                           footprint * tc.uv_per_length, world);
+  return textures_->lookup_rgba(static_cast<uint32_t>(index), tc.uv, footprint * tc.uv_per_length,
+                                world);
+}
+
+template <bool kCount>
+ShadingCoefficients WhittedIntegrator<kCount>::coefficients_at(const Material& m, const Ray& ray,
+                                                               const Hit& hit, SurfaceInfo& s,
+                                                               float travelled,
+                                                               Color& emission) const {
+  emission = m.emission;
+  const Geometry& g = intersector_.geometry();
+  const bool textured = textures_ != nullptr;
+  if (m.emission_texture >= 0 && textured && m.is_emissive())
+    emission *= Color(texture_at(m.emission_texture, ray, hit, s, travelled));
+  if (m.normal_texture >= 0 && textured) {
+    Vec3 t;
+    float sign;
+    const int uv_set = scene_.textures[static_cast<size_t>(m.normal_texture)].uv_set;
+    if (g.tangent_frame(hit, s.n_shading, uv_set, t, sign)) {
+      const glm::vec4 tex = texture_at(m.normal_texture, ray, hit, s, travelled);
+      const Vec3 b = glm::cross(s.n_shading, t) * sign;
+      const Vec3 local((2.f * tex.r - 1.f) * m.normal_scale, (2.f * tex.g - 1.f) * m.normal_scale,
+                       2.f * tex.b - 1.f);
+      const Vec3 n = t * local.x + b * local.y + s.n_shading * local.z;
+      const float len = glm::length(n);
+      // A map may not turn the normal to the far side of the surface.
+      if (len > 0.f && std::isfinite(len) && glm::dot(n, s.n_outward) > 0.f) s.n_shading = n / len;
+    }
+  }
+  const bool has_colors = !g.vertex_colors.empty() && g.kind(hit.prim) == PrimKind::kTriangle;
+  const bool base_texture = m.diffuse_texture >= 0 && textured;
+  if (m.pbr) {
+    const PbrParams& base = *m.pbr;
+    if (!base_texture && !has_colors && base.metallic_roughness_texture < 0 &&
+        base.transmission_texture < 0)
+      return ShadingCoefficients::of(m);
+    PbrParams p = base;
+    if (base_texture) p.base_color *= Color(texture_at(m.diffuse_texture, ray, hit, s, travelled));
+    if (has_colors) p.base_color *= Color(g.vertex_color(hit));
+    if (base.metallic_roughness_texture >= 0 && textured) {
+      const glm::vec4 mr = texture_at(base.metallic_roughness_texture, ray, hit, s, travelled);
+      p.roughness *= mr.g;
+      p.metallic *= mr.b;
+    }
+    if (base.transmission_texture >= 0 && textured)
+      p.transmission *= texture_at(base.transmission_texture, ray, hit, s, travelled).r;
+    return pbr_shading(p);
+  }
+  ShadingCoefficients c = ShadingCoefficients::of(m);
+  if (base_texture) {
+    const Color tex(texture_at(m.diffuse_texture, ray, hit, s, travelled));
+    c.diffuse *= tex;
+    c.ambient *= tex;
+  }
+  if (has_colors) {
+    const Color vc(g.vertex_color(hit));
+    c.diffuse *= vc;
+    c.ambient *= vc;
+  }
+  return c;
+}
+
+template <bool kCount>
+float WhittedIntegrator<kCount>::coverage_at(const Material& m, const Ray& ray, const Hit& hit,
+                                             const SurfaceInfo& s, float travelled) const {
+  float a = m.alpha;
+  if (textures_) {
+    if (m.alpha_from_diffuse_texture && m.diffuse_texture >= 0)
+      a *= texture_at(m.diffuse_texture, ray, hit, s, travelled).a;
+    if (m.alpha_texture >= 0) a *= texture_at(m.alpha_texture, ray, hit, s, travelled).r;
+  }
+  const Geometry& g = intersector_.geometry();
+  if (!g.vertex_colors.empty()) a *= g.vertex_color(hit).a;
+  return std::clamp(a, 0.f, 1.f);
+}
+
+template <bool kCount>
+Color WhittedIntegrator<kCount>::miss(const Ray&) const {
+  return scene_.settings.background;
 }
 
 template <bool kCount>
@@ -87,7 +169,8 @@ Color WhittedIntegrator<kCount>::shade_camera(const Ray& ray, const Hit& hit, bo
                                               TraceContext& ctx) const {
   ctx.counters.count(RayKind::kCamera);
   ctx.counters.reached(1);
-  if (!found) return scene_.settings.background;
+  if (any_see_through_) return shade_layers(ray, hit, found, 1, Color(1.f), 0.f, {}, true, ctx);
+  if (!found) return miss(ray);
   ++ctx.counters.camera_hits;
   return shade(ray, hit, 1, Color(1.f), 0.f, MediumStack{}, ctx);
 }
@@ -97,6 +180,8 @@ Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, 
                                        const MediumStack& media, TraceContext& ctx) const {
   Hit hit{ray.tmax};
   const bool found = intersect(ray, hit, ctx);
+  if (any_see_through_)
+    return shade_layers(ray, hit, found, depth, weight, travelled, media, false, ctx);
   // Inside an absorbing medium the segment to the next surface is attenuated (Beer-Lambert).
   Color absorbed(1.f);
   if (media.size() > 0) {
@@ -106,8 +191,48 @@ Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, 
       absorbed = glm::exp(-sigma * (hit.t * glm::length(ray.dir)));
     }
   }
-  if (!found) return scene_.settings.background;
+  if (!found) return miss(ray);
   return absorbed * shade(ray, hit, depth, weight * absorbed, travelled, media, ctx);
+}
+
+template <bool kCount>
+Color WhittedIntegrator<kCount>::shade_layers(const Ray& ray, Hit hit, bool found, int depth,
+                                              Color weight, float travelled,
+                                              const MediumStack& media, bool cull_back,
+                                              TraceContext& ctx) const {
+  const Color sigma = media.size() > 0 ? scene_.materials[media.current_material()].absorption
+                                       : Color(0.f);
+  const bool absorbing = max_component(sigma) > 0.f;
+  Color out(0.f), through(1.f);  // what the passed layers let on
+  Ray r = ray;
+  bool counted = false;
+  // A bounded number of layers: beyond them the surface counts as opaque.
+  for (int layer = 0; found; ++layer) {
+    const Color absorbed =
+        absorbing ? glm::exp(-sigma * (hit.t * glm::length(ray.dir))) : Color(1.f);
+    const SurfaceInfo s = intersector_.geometry().surface(ray, hit);
+    const Material& m = scene_.materials[s.material];
+    float a = 1.f;
+    if (cull_back && !m.double_sided && glm::dot(ray.dir, s.n_outward) > 0.f)
+      a = 0.f;
+    else if (m.has_cutout() && layer < 64) {
+      a = coverage_at(m, ray, hit, s, travelled);
+      if (m.alpha_mode == AlphaMode::kMask) a = a >= m.alpha_cutoff ? 1.f : 0.f;
+    }
+    if (a > 0.f) {
+      if (depth == 1 && !counted) ++ctx.counters.camera_hits;
+      counted = true;
+      const Color w = through * a * absorbed;
+      out += w * shade(ray, hit, depth, weight * w, travelled, media, ctx);
+      if (a >= 1.f) return out;
+      through *= 1.f - a;
+    }
+    r.tmin = hit.t;  // on past this surface, along the same ray
+    hit = Hit{ray.tmax};
+    found = intersect(r, hit, ctx);
+  }
+  if (absorbing) return out;  // an open mesh: the ray never leaves the medium
+  return out + through * miss(ray);
 }
 
 template <bool kCount>
@@ -131,17 +256,40 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
                                                TraceContext& ctx) const {
   ctx.counters.count(RayKind::kShadow);
   Ray r{origin, dir, spawn_tmin(), dist};
-  if (!scene_.settings.transmissive_shadows)
+  const bool transmissive = scene_.settings.transmissive_shadows;
+  if (!transmissive && !any_cutout_)
     return shadow_occluded(r, light, ctx) ? Color(0.f) : Color(1.f);
-  // Walk through transmissive occluders, attenuating by each one's kt.
+  const Geometry& g = intersector_.geometry();
+  if (!transmissive) {
+    // Any hit first: only when it lands on a cut-out surface is the ray walked.
+    uint32_t by = kNoPrimitive;
+    const bool blocked = kCount ? occluded(r, ctx) : intersector_.occluded_by(r, by);
+    if (!blocked) return Color(1.f);
+    if (by != kNoPrimitive && !scene_.materials[g.material_of(by)].has_cutout())
+      return Color(0.f);
+  }
+  // Walk through transmissive occluders, attenuating by each one's kt, and
+  // through cut-outs (blended: by 1 - alpha).
   Color T(1.f);
   for (int crossings = 0; crossings < 64; ++crossings) {
     Hit hit{r.tmax};
     if (!intersect(r, hit, ctx)) return T;
-    const SurfaceInfo s = intersector_.geometry().surface(r, hit);
+    const SurfaceInfo s = g.surface(r, hit);
     const Material& m = scene_.materials[s.material];
-    if (!m.is_transmissive()) return Color(0.f);
-    T *= m.transmissive;
+    bool passes = false;
+    if (m.has_cutout()) {
+      const float a = coverage_at(m, r, hit, s, 0.f);
+      if (m.alpha_mode == AlphaMode::kMask) {
+        passes = a < m.alpha_cutoff;
+      } else if (a < 1.f) {
+        T *= 1.f - a;
+        passes = true;
+      }
+    }
+    if (!passes) {
+      if (!transmissive || !m.is_transmissive()) return Color(0.f);
+      T *= m.transmissive;
+    }
     if (max_component(T) <= 0.f) return Color(0.f);
     Vec3 o = spawn_origin(s, s.n_outward, dir);
     float travelled = glm::length(o - r.org);
@@ -167,21 +315,18 @@ template <bool kCount>
 Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth, Color weight,
                                        float travelled, const MediumStack& media,
                                        TraceContext& ctx) const {
-  const SurfaceInfo s = intersector_.geometry().surface(ray, hit);
-  const Material& m = scene_.materials[s.material];
-  Color kd = m.diffuse, ka = m.ambient;
-  if (m.diffuse_texture >= 0 && textures_) {
-    const Color tex = texture_at(m, ray, hit, s, travelled);
-    kd *= tex;
-    ka *= tex;
-  }
+  SurfaceInfo s = intersector_.geometry().surface(ray, hit);
+  const Material& mat = scene_.materials[s.material];
+  Color emission;
+  const ShadingCoefficients m = coefficients_at(mat, ray, hit, s, travelled, emission);
+  const Color kd = m.diffuse, ka = m.ambient;
   const Vec3 wo = -glm::normalize(ray.dir);
   const bool entering = glm::dot(ray.dir, s.n_outward) < 0.f;
   // Both normals face the incoming ray: planes and triangles are two-sided.
   const Vec3 n = entering ? s.n_outward : -s.n_outward;
   const Vec3 ns = entering ? s.n_shading : -s.n_shading;
 
-  Color c = ka * scene_.settings.ambient;
+  Color c = ka * scene_.settings.ambient + emission;
 
   if (plan_.shadow_rays) {
     for (size_t li = 0; li < scene_.lights.size(); ++li) {

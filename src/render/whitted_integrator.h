@@ -10,6 +10,7 @@
 #include "render/plan.h"
 #include "render/ray_counters.h"
 #include "render/texture_sampler.h"
+#include "scene/pbr.h"
 #include "scene/scene.h"
 
 #include <array>
@@ -70,9 +71,24 @@ class WhittedIntegrator {
               TraceContext& ctx) const;
   Color shade(const Ray& ray, const Hit& hit, int depth, Color weight, float travelled,
               const MediumStack& media, TraceContext& ctx) const;
-  /// The material's diffuse texture at a hit, sampled over the ray cone's footprint.
-  Color texture_at(const Material& m, const Ray& ray, const Hit& hit, const SurfaceInfo& s,
-                   float travelled) const;
+  /// Texture `index` at a hit, sampled over the ray cone's footprint.
+  glm::vec4 texture_at(int32_t index, const Ray& ray, const Hit& hit, const SurfaceInfo& s,
+                       float travelled) const;
+  /// The material's coefficients at a hit, with its textures and vertex colours
+  /// applied; may bend s.n_shading by a normal map; sets `emission`.
+  ShadingCoefficients coefficients_at(const Material& m, const Ray& ray, const Hit& hit,
+                                      SurfaceInfo& s, float travelled, Color& emission) const;
+  /// Coverage (alpha) of a cut-out or blended material at a hit, in [0, 1].
+  float coverage_at(const Material& m, const Ray& ray, const Hit& hit, const SurfaceInfo& s,
+                    float travelled) const;
+  /// What a ray sees from `hit` on (found: it hit): surfaces that a cut-out,
+  /// a blend or (camera rays, `cull_back`) a one-sided material lets through are
+  /// passed, blended ones shaded for their share; then the radiance of a miss,
+  /// attenuated by the medium the ray travels in.
+  Color shade_layers(const Ray& ray, Hit hit, bool found, int depth, Color weight, float travelled,
+                     const MediumStack& media, bool cull_back, TraceContext& ctx) const;
+  /// Radiance of a ray that leaves the scene.
+  Color miss(const Ray& ray) const;
   /// Fraction of the light that reaches `origin` along `dir` within `dist`.
   Color transmittance(Vec3 origin, Vec3 dir, float dist, size_t light, TraceContext& ctx) const;
   bool shadow_occluded(const Ray& ray, size_t light, TraceContext& ctx) const;
@@ -92,6 +108,9 @@ class WhittedIntegrator {
   float cone_width_ = 0.f;  ///< orthographic: constant footprint
   Numerics numerics_;       ///< the geometry's, read once
   float spawn_tmin_;
+  /// Some material is cut out, blended or one-sided: hits must be filtered.
+  bool any_see_through_ = false;
+  bool any_cutout_ = false;  ///< some material is cut out or blended (shadow rays too)
 };
 
 }  // namespace whitted

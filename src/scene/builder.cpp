@@ -4,6 +4,23 @@
 
 namespace whitted {
 
+namespace {
+
+/// Appends a mesh's `values` (or `count` copies of `none` when it has none) to a
+/// per-vertex array that stays empty until some mesh brings values.
+template <class T>
+void append_padded(std::vector<T>& all, std::span<const T> values, size_t base, size_t count,
+                   T none) {
+  if (values.empty() && all.empty()) return;
+  all.resize(base, none);
+  if (values.empty())
+    all.resize(base + count, none);
+  else
+    all.insert(all.end(), values.begin(), values.end());
+}
+
+}  // namespace
+
 SceneBuilder::SceneBuilder(std::string path, Limits limits) : limits_(limits) {
   scene_.path = std::move(path);
   scene_.materials.push_back(default_material());
@@ -32,7 +49,7 @@ uint32_t SceneBuilder::add_texture(Texture t) {
 
 void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
                             std::span<const DVec3> normals, std::span<const Vec2> uvs,
-                            std::span<const uint32_t> materials) {
+                            std::span<const uint32_t> materials, const MeshExtras& extras) {
   reserve_primitives(indices.size());
   Geometry& g = scene_.geometry;
   const uint32_t base = static_cast<uint32_t>(positions_.size());
@@ -52,6 +69,9 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
     else
       uvs_.insert(uvs_.end(), uvs.begin(), uvs.end());
   }
+  append_padded(uvs1_, extras.uvs1, base, positions.size(), Vec2(0.f));
+  append_padded(colors_, extras.colors, base, positions.size(), glm::vec4(1.f));
+  append_padded(tangents_, extras.tangents, base, positions.size(), glm::vec4(0.f));
   for (size_t i = 0; i < indices.size(); ++i) {
     const glm::uvec3 t = indices[i];
     g.tri_indices.push_back(t + glm::uvec3(base));
@@ -173,6 +193,18 @@ Scene SceneBuilder::finish() {
     uvs_.resize(positions_.size(), Vec2(0.f));
     g.vertex_uvs = uvs_;
   }
+  if (!uvs1_.empty()) {
+    uvs1_.resize(positions_.size(), Vec2(0.f));
+    g.vertex_uvs1 = std::move(uvs1_);
+  }
+  if (!colors_.empty()) {
+    colors_.resize(positions_.size(), glm::vec4(1.f));
+    g.vertex_colors = std::move(colors_);
+  }
+  if (!tangents_.empty()) {
+    tangents_.resize(positions_.size(), glm::vec4(0.f));
+    g.vertex_tangents = std::move(tangents_);
+  }
   g.sphere_centre.resize(sphere_centres_.size());
   for (size_t i = 0; i < sphere_centres_.size(); ++i)
     g.sphere_centre[i] = Vec3(sphere_centres_[i] - origin);
@@ -194,6 +226,33 @@ Scene SceneBuilder::finish() {
       g.open_quadric_material.push_back(s.material);
       g.open_quadric_object.push_back(s.object);
     }
+  }
+
+  if (default_lights_) {
+    const CameraSpec view = cam;
+    DVec3 lo = lo_, hi = hi_;
+    if (!(lo.x <= hi.x)) lo = hi = DVec3(0.0);
+    const DVec3 centre = 0.5 * (lo + hi);
+    const double r = std::max(0.5 * glm::length(hi - lo), 1e-6);
+    // Unattenuated, so the look does not depend on the scene's units: 0.55 from
+    // the eye and 0.65 from the key sum to about 1 on a surface facing both.
+    LightSpec head;
+    head.light.type = LightType::kPoint;
+    head.light.radiance = Color(0.55f);
+    head.position = view.eye;
+    const DVec3 back = DVec3(-forward), side = DVec3(-right), lift = up;
+    LightSpec key;
+    key.light.type = LightType::kPoint;
+    key.light.radiance = Color(0.65f);
+    key.position = centre + 2.5 * r * glm::normalize(0.6 * side + 1.0 * lift + 0.8 * back);
+    lights_.push_back(head);
+    lights_.push_back(key);
+    if (max_component(scene_.settings.ambient) == 0.f) scene_.settings.ambient = Color(0.1f);
+    // A mid-grey surround rather than black, as glTF viewers show: what mirrors
+    // and metals reflect where the scene has nothing.
+    if (max_component(scene_.settings.background) == 0.f)
+      scene_.settings.background = Color(0.18f);
+    scene_.settings.default_lights = true;
   }
 
   for (const LightSpec& ls : lights_) {

@@ -28,6 +28,13 @@ struct LightSpec {
   DVec3 direction{0.0, -1.0, 0.0};
 };
 
+/// Per-vertex data beyond positions, normals and uvs: each empty, or one per position.
+struct MeshExtras {
+  std::span<const Vec2> uvs1;            ///< a second texture coordinate set
+  std::span<const glm::vec4> colors;     ///< linear RGBA
+  std::span<const glm::vec4> tangents;   ///< world-space unit tangent, bitangent sign in w
+};
+
 class SceneBuilder {
  public:
   explicit SceneBuilder(std::string path, Limits limits = {});
@@ -42,7 +49,7 @@ class SceneBuilder {
   /// position; `materials` one for all triangles or one per triangle.
   void add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
                 std::span<const DVec3> normals, std::span<const Vec2> uvs,
-                std::span<const uint32_t> materials);
+                std::span<const uint32_t> materials, const MeshExtras& extras = {});
   void add_mesh(std::span<const DVec3> positions, std::span<const glm::uvec3> indices,
                 std::span<const DVec3> normals, std::span<const uint32_t> materials) {
     add_mesh(positions, indices, normals, {}, materials);
@@ -68,8 +75,13 @@ class SceneBuilder {
 
   /// The default framing of BENCH_RAYS.md / DESIGN.md 3 for files without a camera.
   CameraSpec default_camera() const;
-  /// The default point light at c + r (0.4, 1.2, 0.6).
+  /// The default point light at c + r (0.4, 1.2, 0.6) (JSON scenes' documented fallback).
   LightSpec default_light() const;
+  /// For a file that brings no lights: finish() adds a headlight at the eye (so
+  /// no surface the camera sees is in its shadow), a key light above and to the
+  /// left of the camera's view of the bounds, ambient 0.1 and a background of
+  /// 0.18 grey (each when the file sets none), all placed from the final camera.
+  void use_default_lights() { default_lights_ = true; }
 
   /// Rebase, convert to float and return the finished scene. Throws InputError
   /// (naming the file) on a degenerate camera.
@@ -84,11 +96,15 @@ class SceneBuilder {
   int64_t primitives_ = 0;
   std::optional<CameraSpec> camera_;
   bool floating_origin_ = true;
+  bool default_lights_ = false;
   std::vector<LightSpec> lights_;
   // Double-precision staging, rebased in finish().
   std::vector<DVec3> positions_, normals_;
   bool any_normals_ = false;
   std::vector<Vec2> uvs_;  ///< empty until a mesh brings coordinates
+  // Each empty until a mesh brings one; then padded for the meshes without.
+  std::vector<Vec2> uvs1_;
+  std::vector<glm::vec4> colors_, tangents_;
   std::vector<DVec3> sphere_centres_;
   struct StagedQuadric {
     std::array<double, 10> coef;

@@ -203,17 +203,18 @@ TexCoord lat_long(Vec3 p, Vec3 centre, float radius) {
 
 }  // namespace
 
-TexCoord Geometry::texcoord(const Hit& hit, const SurfaceInfo& s) const {
+TexCoord Geometry::texcoord(const Hit& hit, const SurfaceInfo& s, int uv_set) const {
   const uint32_t prim = hit.prim;
   switch (kind(prim)) {
     case PrimKind::kTriangle: {
       const glm::uvec3 v = tri_indices[prim];
       const float b0 = 1.f - hit.b1 - hit.b2;
       Vec2 t0{0.f, 0.f}, t1{1.f, 0.f}, t2{0.f, 1.f};
-      if (!vertex_uvs.empty()) {
-        t0 = vertex_uvs[v.x];
-        t1 = vertex_uvs[v.y];
-        t2 = vertex_uvs[v.z];
+      const std::vector<Vec2>& uvs = uv_set == 1 && !vertex_uvs1.empty() ? vertex_uvs1 : vertex_uvs;
+      if (!uvs.empty()) {
+        t0 = uvs[v.x];
+        t1 = uvs[v.y];
+        t2 = uvs[v.z];
       }
       TexCoord t;
       t.uv = b0 * t0 + hit.b1 * t1 + hit.b2 * t2;
@@ -245,6 +246,46 @@ TexCoord Geometry::texcoord(const Hit& hit, const SurfaceInfo& s) const {
       break;
   }
   return {};
+}
+
+glm::vec4 Geometry::vertex_color(const Hit& hit) const {
+  if (vertex_colors.empty() || kind(hit.prim) != PrimKind::kTriangle) return glm::vec4(1.f);
+  const glm::uvec3 v = tri_indices[hit.prim];
+  const float b0 = 1.f - hit.b1 - hit.b2;
+  return b0 * vertex_colors[v.x] + hit.b1 * vertex_colors[v.y] + hit.b2 * vertex_colors[v.z];
+}
+
+bool Geometry::tangent_frame(const Hit& hit, Vec3 n, int uv_set, Vec3& tangent,
+                             float& sign) const {
+  if (kind(hit.prim) != PrimKind::kTriangle) return false;
+  const glm::uvec3 v = tri_indices[hit.prim];
+  const float b0 = 1.f - hit.b1 - hit.b2;
+  Vec3 t(0.f);
+  sign = 1.f;
+  if (!vertex_tangents.empty()) {
+    const glm::vec4 a = vertex_tangents[v.x], b = vertex_tangents[v.y], c = vertex_tangents[v.z];
+    t = b0 * Vec3(a) + hit.b1 * Vec3(b) + hit.b2 * Vec3(c);
+    sign = a.w < 0.f ? -1.f : 1.f;
+  }
+  if (!(glm::dot(t, t) > 0.f)) {
+    const std::vector<Vec2>& uvs = uv_set == 1 && !vertex_uvs1.empty() ? vertex_uvs1 : vertex_uvs;
+    if (uvs.empty()) return false;
+    const Vec3 e1 = positions[v.y] - positions[v.x], e2 = positions[v.z] - positions[v.x];
+    const Vec2 d1 = uvs[v.y] - uvs[v.x], d2 = uvs[v.z] - uvs[v.x];
+    const float det = d1.x * d2.y - d2.x * d1.y;
+    if (!(std::abs(det) > 0.f)) return false;
+    t = (e1 * d2.y - e2 * d1.y) / det;                    // dp/du
+    const Vec3 dp_dv = (e2 * d1.x - e1 * d2.x) / det;      // dp/dv
+    t -= n * glm::dot(n, t);
+    // glTF's v runs down the image, so the map's +y (up) is -dp/dv.
+    sign = glm::dot(glm::cross(n, t), dp_dv) > 0.f ? -1.f : 1.f;
+  } else {
+    t -= n * glm::dot(n, t);
+  }
+  const float len = glm::length(t);
+  if (!(len > 0.f) || !std::isfinite(len)) return false;
+  tangent = t / len;
+  return true;
 }
 
 }  // namespace whitted

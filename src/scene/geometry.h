@@ -43,6 +43,12 @@ class Geometry {
   std::vector<Vec3> positions;
   std::vector<Vec3> vertex_normals;  ///< empty, or one per position (zero: use the face normal)
   std::vector<Vec2> vertex_uvs;      ///< empty, or one per position
+  std::vector<Vec2> vertex_uvs1;     ///< a second set (glTF TEXCOORD_1): empty, or one per position
+  /// Linear RGBA multiplying the base colour (glTF COLOR_0, PLY colours): empty, or one per position.
+  std::vector<glm::vec4> vertex_colors;
+  /// Unit tangent (xyz) and bitangent sign (w) for normal maps: empty, or one per
+  /// position (zero: derive one from the texture coordinates).
+  std::vector<glm::vec4> vertex_tangents;
   std::vector<glm::uvec3> tri_indices;
   std::vector<uint32_t> tri_material, tri_object;
   // Spheres.
@@ -113,7 +119,15 @@ class Geometry {
   /// triangles interpolate their vertices' (barycentric coordinates without
   /// them), spheres and bounded quadrics map latitude-longitude about their
   /// centre, planes project onto a tangent frame in world units.
-  TexCoord texcoord(const Hit& hit, const SurfaceInfo& s) const;
+  TexCoord texcoord(const Hit& hit, const SurfaceInfo& s, int uv_set = 0) const;
+  /// The interpolated vertex colour at a triangle hit; white for everything else.
+  glm::vec4 vertex_color(const Hit& hit) const;
+  /// Tangent-space frame for a normal map at a triangle hit: the unit tangent
+  /// along +u, orthogonal to `n_shading`, and the sign that makes
+  /// cross(n, t) * sign point along -v (up in a glTF image). From the vertex
+  /// tangents where the mesh has them, else from the triangle's uv derivatives,
+  /// as MikkTSpace does per face. False where there is none (no uvs, degenerate).
+  bool tangent_frame(const Hit& hit, Vec3 n_shading, int uv_set, Vec3& tangent, float& sign) const;
   uint32_t material_of(uint32_t prim) const;
 
  private:

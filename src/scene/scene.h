@@ -27,6 +27,12 @@ struct RenderSettings {
   /// also spawns a reflection ray, even of zero weight. Set by --spd-sampling so
   /// ray counts compare with the SPD table; it changes no pixel.
   bool spd_ray_tree = false;
+  /// Exposure in stops: the film is scaled by 2^exposure before it is written.
+  double exposure = 0.0;
+  /// The PNG's display transform by name (image/tonemap.h); empty: clamp.
+  std::string tonemap;
+  /// The file brought no lights and the default ones were added (scene/builder.h).
+  bool default_lights = false;
 };
 
 struct ImageSize {

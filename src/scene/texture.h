@@ -18,8 +18,9 @@ enum class TextureFilter : uint8_t { kNearest, kLinear, kCubic };
 /// Where a checker's cells are laid out: texture coordinates or world space.
 enum class CheckerSpace : uint8_t { kUv, kWorld };
 
-/// uv' = translate(offset) * rotate(radians, counter-clockwise) * scale * uv: the
-/// matrix of glTF's KHR_texture_transform, also used by our JSON and MTL options.
+/// uv' = translate(offset) * rotate(radians, counter-clockwise in uv) * scale * uv:
+/// our JSON and MTL options. glTF's KHR_texture_transform passes -rotation
+/// (gltf_loader.cpp says why).
 inline glm::mat3 uv_transform_matrix(Vec2 offset, float radians, Vec2 scale) {
   const float c = std::cos(radians), s = std::sin(radians);
   const glm::mat3 translate(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
@@ -48,6 +49,8 @@ struct Texture {
   /// OBJ, and our generated coordinates, put v = 0 at the bottom of the image;
   /// glTF puts it at the top, as OIIO's t does.
   bool flip_v = true;
+  /// Which texture coordinates it reads: 0, or 1 for a mesh's second set (glTF TEXCOORD_1).
+  int uv_set = 0;
   // Checker.
   Color checker_a{0.9f}, checker_b{0.1f};
   float checker_size = 1.f;  ///< cell edge, in uv units or world units

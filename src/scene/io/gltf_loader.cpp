@@ -19,34 +19,7 @@ namespace whitted {
 Material classify_gltf_material(const GltfMaterialParams& p) {
   Material m = default_material();
   m.name = p.name;
-  const float metallic = std::clamp(p.metallic, 0.f, 1.f);
-  const float roughness = std::clamp(p.roughness, 0.f, 1.f);
-  const Color base = glm::max(p.base_color, Color(0.f));
-  const float ior = p.ior > 0.f ? p.ior : 1.5f;
-  // metallic = 1 is opaque whatever transmission says.
-  const float transmission = std::clamp(p.transmission, 0.f, 1.f) * (1.f - metallic);
-  const float f0_dielectric = ((ior - 1.f) / (ior + 1.f)) * ((ior - 1.f) / (ior + 1.f));
-  const Color f0 = glm::mix(Color(f0_dielectric), base, metallic);
-
-  m.diffuse = base * (1.f - metallic) * (1.f - transmission);
-  m.ambient = m.diffuse;
-  m.specular = f0;
-  m.specular_model = SpecularModel::kBlinn;
-  const float alpha = std::max(roughness * roughness, 1e-3f);
-  m.shininess = std::clamp(2.f / (alpha * alpha) - 2.f, 1.f, 1e4f);
-  m.reflective = f0 * (1.f - roughness) * (1.f - roughness);
-  m.ior = ior;
-  if (transmission > 0.f) {
-    m.transmissive = base * transmission;
-    m.fresnel = true;
-    m.thin_walled = !(p.thickness > 0.f);
-    if (!m.thin_walled && std::isfinite(p.attenuation_distance) && p.attenuation_distance > 0.f) {
-      const Color c = glm::clamp(p.attenuation_color, Color(1e-6f), Color(1.f));
-      m.absorption = -glm::log(c) / p.attenuation_distance;
-    }
-    // With Fresnel on, the mirror share of a transmissive surface comes from F.
-    if (metallic == 0.f) m.reflective = Color(0.f);
-  }
+  apply_pbr(p, m);
   return m;
 }
 
@@ -58,7 +31,8 @@ using Ptr = std::string;
 /// in extensionsRequired an error (the spec forbids rendering without them).
 const std::set<std::string> kSupportedExtensions = {
     "KHR_lights_punctual", "KHR_materials_transmission", "KHR_materials_ior",
-    "KHR_materials_volume", "KHR_texture_transform"};
+    "KHR_materials_volume", "KHR_texture_transform", "KHR_materials_emissive_strength",
+    "KHR_mesh_quantization"};
 
 /// Keeps encoded image bytes as they are: OpenImageIO decodes them later, and
 /// only for images a material actually uses.
@@ -68,6 +42,27 @@ bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::stri
   image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
+}
+
+/// A URI's %XX escapes decoded (glTF URIs are RFC 3986 references: "Box%20With%20Spaces.png").
+std::string percent_decoded(const std::string& uri) {
+  std::string out;
+  out.reserve(uri.size());
+  auto hex = [](char c) {
+    return c >= '0' && c <= '9'   ? c - '0'
+           : c >= 'a' && c <= 'f' ? c - 'a' + 10
+           : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                  : -1;
+  };
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      out += static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2]));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
 }
 
 double number_or(const tinygltf::Value& obj, const char* key, double fallback) {
@@ -109,6 +104,10 @@ class GltfLoader {
       if (!kSupportedExtensions.count(e))
         b_.scene().warnings.add(path_ + ": extension '" + e + "' is not supported; ignored");
 
+    if (!model_.animations.empty())
+      b_.scene().warnings.add(path_ + ": " + std::to_string(model_.animations.size()) +
+                              " animation(s) not played; nodes and morph weights are drawn as "
+                              "stored");
     materials_.assign(model_.materials.size(), UINT32_MAX);
     std::vector<int> roots;
     if (!model_.scenes.empty()) {
@@ -133,10 +132,13 @@ class GltfLoader {
 
     if (!options_.top_level) return;
     choose_camera();
-    if (!b_.has_lights()) {
+    // glTF viewers show PBR Neutral; 8-bit output follows them unless told otherwise.
+    if (b_.scene().settings.tonemap.empty()) b_.scene().settings.tonemap = "pbr-neutral";
+    if (!b_.has_lights() && options_.default_lights) {
       b_.scene().warnings.add(path_ +
-                              ": no KHR_lights_punctual lights; using the default point light");
-      b_.add_light(b_.default_light());
+                              ": no KHR_lights_punctual lights; using the default lights "
+                              "(--default-lights none: none)");
+      b_.use_default_lights();
     }
   }
 
@@ -149,6 +151,7 @@ class GltfLoader {
   std::vector<uint32_t> materials_;  ///< glTF material -> ours, made on first use
   uint32_t default_material_ = UINT32_MAX;
   std::vector<char> on_path_;  ///< cycle detection in the node graph
+  bool warned_skin_ = false, warned_occlusion_ = false, warned_no_uvs_ = false;
   struct CameraNode {
     int node, camera;
     DMat4 world;
@@ -209,7 +212,13 @@ class GltfLoader {
     if (depth > 1024) fail(p, "node hierarchy deeper than 1024");
     on_path_[static_cast<size_t>(index)] = 1;
     const DMat4 world = parent * local_transform(n, p);
-    if (n.mesh >= 0 || n.mesh < -1) mesh(n.mesh, p + "/mesh", world);
+    if (n.skin >= 0 && !warned_skin_) {
+      b_.scene().warnings.add(path_ + ": " + p +
+                              ": skins are not evaluated; skinned meshes are drawn as stored "
+                              "(their bind pose) under their node's transform");
+      warned_skin_ = true;
+    }
+    if (n.mesh >= 0 || n.mesh < -1) mesh(n.mesh, p + "/mesh", world, n.weights);
     if (n.camera != -1) {
       at(model_.cameras, n.camera, "camera", p + "/camera");
       cameras_.push_back({index, n.camera, world});
@@ -348,11 +357,45 @@ class GltfLoader {
   }
 
   // ---- meshes -----------------------------------------------------------------
-  void mesh(int index, const Ptr& ref, const DMat4& world) {
+  /// KHR_mesh_quantization lets positions, normals, tangents and texture
+  /// coordinates be stored as (normalized) integers; colours may be too in core glTF.
+  static constexpr std::initializer_list<int> kAnyComponent = {
+      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+      TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
+
+  /// An attribute of `prim` read as doubles, `comps` per vertex (VEC3 or VEC4
+  /// for colours: `alt_type`), or empty when the primitive has none.
+  std::vector<double> attribute(const std::map<std::string, int>& attributes, const char* name,
+                                const Ptr& p, int type, size_t nv, int& comps,
+                                int alt_type = -1) const {
+    auto it = attributes.find(name);
+    if (it == attributes.end()) return {};
+    const tinygltf::Accessor& a = at(model_.accessors, it->second, "accessor",
+                                     p + "/attributes/" + name);
+    const int t = alt_type >= 0 && a.type == alt_type ? alt_type : type;
+    comps = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(t));
+    std::vector<double> v = read_accessor(it->second, p + "/attributes/" + name, t,
+                                          kAnyComponent, name);
+    if (v.size() != nv * static_cast<size_t>(comps))
+      fail(p + "/attributes/" + name, "count differs from POSITION");
+    return v;
+  }
+
+  /// The morph weights in force: the node's, else the mesh's, else zero.
+  static std::vector<double> morph_weights(const tinygltf::Mesh& m,
+                                           const std::vector<double>& node_weights) {
+    return node_weights.empty() ? m.weights : node_weights;
+  }
+
+  void mesh(int index, const Ptr& ref, const DMat4& world,
+            const std::vector<double>& node_weights = {}) {
     const tinygltf::Mesh& m = at(model_.meshes, index, "mesh", ref);
     const Ptr mp = "/meshes/" + std::to_string(index);
     const DMat3 nxf = glm::transpose(glm::inverse(DMat3(world)));
+    const DMat3 txf = DMat3(world);
     const bool flip = glm::determinant(DMat3(world)) < 0;
+    const std::vector<double> weights = morph_weights(m, node_weights);
     for (size_t pi = 0; pi < m.primitives.size(); ++pi) {
       const tinygltf::Primitive& prim = m.primitives[pi];
       const Ptr p = mp + "/primitives/" + std::to_string(pi);
@@ -363,39 +406,83 @@ class GltfLoader {
       }
       auto pos_it = prim.attributes.find("POSITION");
       if (pos_it == prim.attributes.end()) fail(p + "/attributes", "missing POSITION");
-      const std::vector<double> pos =
-          read_accessor(pos_it->second, p + "/attributes/POSITION", TINYGLTF_TYPE_VEC3,
-                        {TINYGLTF_COMPONENT_TYPE_FLOAT}, "POSITION");
+      std::vector<double> pos = read_accessor(pos_it->second, p + "/attributes/POSITION",
+                                              TINYGLTF_TYPE_VEC3, kAnyComponent, "POSITION");
       const size_t nv = pos.size() / 3;
+      int comps = 0;
+      std::vector<double> n = attribute(prim.attributes, "NORMAL", p, TINYGLTF_TYPE_VEC3, nv, comps);
+      // Morph targets at the weights in force (animations are not played).
+      for (size_t ti = 0; ti < prim.targets.size() && ti < weights.size(); ++ti) {
+        const double w = weights[ti];
+        if (!std::isfinite(w)) fail(mp + "/weights", "expected finite numbers");
+        if (w == 0.0) continue;
+        const Ptr tp = p + "/targets/" + std::to_string(ti);
+        int tc = 0;
+        const std::vector<double> dp =
+            attribute(prim.targets[ti], "POSITION", tp, TINYGLTF_TYPE_VEC3, nv, tc);
+        for (size_t i = 0; i < dp.size(); ++i) pos[i] += w * dp[i];
+        if (!n.empty()) {
+          const std::vector<double> dn =
+              attribute(prim.targets[ti], "NORMAL", tp, TINYGLTF_TYPE_VEC3, nv, tc);
+          for (size_t i = 0; i < dn.size(); ++i) n[i] += w * dn[i];
+        }
+      }
       for (double x : pos)
         if (!std::isfinite(x))
           fail("/accessors/" + std::to_string(pos_it->second), "POSITION is not finite");
       std::vector<DVec3> world_pos(nv), normals;
       for (size_t i = 0; i < nv; ++i)
         world_pos[i] = DVec3(world * glm::dvec4(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0));
-      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
-        const std::vector<double> n =
-            read_accessor(it->second, p + "/attributes/NORMAL", TINYGLTF_TYPE_VEC3,
-                          {TINYGLTF_COMPONENT_TYPE_FLOAT}, "NORMAL");
-        if (n.size() != pos.size()) fail(p + "/attributes/NORMAL", "count differs from POSITION");
-        normals.resize(nv);
+      if (!n.empty()) {
+        normals.assign(nv, DVec3(0.0));
         for (size_t i = 0; i < nv; ++i) {
           DVec3 v(n[3 * i], n[3 * i + 1], n[3 * i + 2]);
           normals[i] = std::isfinite(v.x + v.y + v.z) ? nxf * v : DVec3(0.0);
         }
       }
-      std::vector<Vec2> uvs;
-      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
+      auto texcoords = [&](const char* name) {
+        int c = 0;
         const std::vector<double> t =
-            read_accessor(it->second, p + "/attributes/TEXCOORD_0", TINYGLTF_TYPE_VEC2,
-                          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                          "TEXCOORD_0");
-        if (t.size() / 2 != nv) fail(p + "/attributes/TEXCOORD_0", "count differs from POSITION");
-        uvs.resize(nv);
-        for (size_t i = 0; i < nv; ++i) {
+            attribute(prim.attributes, name, p, TINYGLTF_TYPE_VEC2, nv, c);
+        std::vector<Vec2> uvs(t.size() / 2);
+        for (size_t i = 0; i < uvs.size(); ++i) {
           uvs[i] = Vec2(static_cast<float>(t[2 * i]), static_cast<float>(t[2 * i + 1]));
           if (!std::isfinite(uvs[i].x + uvs[i].y)) uvs[i] = Vec2(0.f);
+        }
+        return uvs;
+      };
+      const std::vector<Vec2> uvs = texcoords("TEXCOORD_0"), uvs1 = texcoords("TEXCOORD_1");
+      std::vector<glm::vec4> colors;
+      {
+        int c = 0;
+        const std::vector<double> col = attribute(prim.attributes, "COLOR_0", p,
+                                                  TINYGLTF_TYPE_VEC3, nv, c, TINYGLTF_TYPE_VEC4);
+        if (!col.empty()) {
+          colors.resize(nv);
+          for (size_t i = 0; i < nv; ++i) {
+            glm::vec4 v(1.f);
+            for (int k = 0; k < c; ++k)
+              v[k] = static_cast<float>(col[i * static_cast<size_t>(c) + static_cast<size_t>(k)]);
+            colors[i] = std::isfinite(v.x + v.y + v.z + v.w) ? glm::clamp(v, 0.f, 1e4f) : glm::vec4(1.f);
+          }
+        }
+      }
+      std::vector<glm::vec4> tangents;
+      {
+        int c = 0;
+        const std::vector<double> t =
+            attribute(prim.attributes, "TANGENT", p, TINYGLTF_TYPE_VEC4, nv, c);
+        if (!t.empty()) {
+          tangents.resize(nv);
+          for (size_t i = 0; i < nv; ++i) {
+            const DVec3 d = txf * DVec3(t[4 * i], t[4 * i + 1], t[4 * i + 2]);
+            const double len = glm::length(d);
+            // A mirroring transform flips the bitangent's handedness.
+            const double w = (t[4 * i + 3] < 0 ? -1.0 : 1.0) * (flip ? -1.0 : 1.0);
+            tangents[i] = len > 0 && std::isfinite(len)
+                              ? glm::vec4(Vec3(d / len), static_cast<float>(w))
+                              : glm::vec4(0.f);
+          }
         }
       }
       std::vector<uint32_t> idx;
@@ -435,7 +522,11 @@ class GltfLoader {
         for (glm::uvec3& t : tris) std::swap(t.y, t.z);
       if (tris.empty()) continue;
       const uint32_t mats[1] = {material(prim.material, p + "/material", !uvs.empty())};
-      b_.add_mesh(world_pos, tris, normals, uvs, mats);
+      MeshExtras extras;
+      extras.uvs1 = uvs1;
+      extras.colors = colors;
+      extras.tangents = tangents;
+      b_.add_mesh(world_pos, tris, normals, uvs, mats, extras);
     }
   }
 
@@ -446,7 +537,10 @@ class GltfLoader {
       if (default_material_ == UINT32_MAX) {
         GltfMaterialParams d;
         d.name = "glTF default";
-        default_material_ = b_.add_material(classify_gltf_material(d));
+        Material m = classify_gltf_material(d);
+        m.pbr = static_cast<const PbrParams&>(d);  // COLOR_0 still tints it per hit
+        m.double_sided = false;
+        default_material_ = b_.add_material(std::move(m));
       }
       return default_material_;
     }
@@ -487,34 +581,109 @@ class GltfLoader {
     if (!(mp.ior >= 1.f) && mp.ior != 0.f)
       fail(p + "/extensions/KHR_materials_ior/ior", "expected >= 1");
     if (mp.ior == 0.f) mp.ior = 1.5f;  // the extension's "0: infinitely thin" is not ours to model
+    double alpha = pbr.baseColorFactor.size() >= 4 ? pbr.baseColorFactor[3] : 1.0;
+    if (!std::isfinite(alpha)) fail(p + "/pbrMetallicRoughness", "expected finite factors");
+    if (pbr.metallicRoughnessTexture.index >= 0)
+      mp.metallic_roughness_texture = static_cast<int32_t>(
+          texture(pbr.metallicRoughnessTexture, p + "/pbrMetallicRoughness/metallicRoughnessTexture",
+                  false, has_uvs));
+    if (auto e = gm.extensions.find("KHR_materials_transmission"); e != gm.extensions.end())
+      mp.transmission_texture =
+          optional_texture(e->second, "transmissionTexture",
+                           p + "/extensions/KHR_materials_transmission/transmissionTexture", has_uvs);
     Material m = classify_gltf_material(mp);
-    if (pbr.baseColorTexture.index >= 0) {
-      if (!has_uvs)
-        b_.scene().warnings.add(path_ + ": " + p +
-                                ": base colour texture on a primitive without TEXCOORD_0");
-      if (pbr.baseColorTexture.texCoord != 0)
-        b_.scene().warnings.add(path_ + ": " + p + ": TEXCOORD_" +
-                                std::to_string(pbr.baseColorTexture.texCoord) +
-                                " is not supported; using TEXCOORD_0");
-      m.diffuse_texture = static_cast<int32_t>(
-          texture(pbr.baseColorTexture, p + "/pbrMetallicRoughness/baseColorTexture"));
+    m.pbr = static_cast<const PbrParams&>(mp);
+    if (pbr.baseColorTexture.index >= 0)
+      m.diffuse_texture = static_cast<int32_t>(texture(
+          pbr.baseColorTexture, p + "/pbrMetallicRoughness/baseColorTexture", true, has_uvs));
+    // Emission: factor x texture x KHR_materials_emissive_strength.
+    if (gm.emissiveFactor.size() == 3) {
+      m.emission = Color(static_cast<float>(gm.emissiveFactor[0]),
+                         static_cast<float>(gm.emissiveFactor[1]),
+                         static_cast<float>(gm.emissiveFactor[2]));
+      if (!std::isfinite(m.emission.r + m.emission.g + m.emission.b) ||
+          glm::any(glm::lessThan(m.emission, Color(0.f))))
+        fail(p + "/emissiveFactor", "expected three non-negative numbers");
     }
+    if (auto e = gm.extensions.find("KHR_materials_emissive_strength"); e != gm.extensions.end()) {
+      const double strength = number_or(e->second, "emissiveStrength", 1.0);
+      if (!(strength >= 0 && std::isfinite(strength)))
+        fail(p + "/extensions/KHR_materials_emissive_strength/emissiveStrength",
+             "expected a non-negative number");
+      m.emission *= static_cast<float>(strength);
+    }
+    if (gm.emissiveTexture.index >= 0) {
+      m.emission_texture = static_cast<int32_t>(
+          texture(gm.emissiveTexture, p + "/emissiveTexture", true, has_uvs));
+      if (gm.emissiveFactor.size() != 3) m.emission = Color(0.f);  // the spec's default factor
+    }
+    if (gm.normalTexture.index >= 0) {
+      m.normal_texture = static_cast<int32_t>(texture(
+          gm.normalTexture.index, gm.normalTexture.texCoord, gm.normalTexture.extensions,
+          p + "/normalTexture", false, has_uvs));
+      m.normal_scale = static_cast<float>(gm.normalTexture.scale);
+      if (!std::isfinite(m.normal_scale)) fail(p + "/normalTexture/scale", "expected a number");
+    }
+    if (gm.occlusionTexture.index >= 0 && !warned_occlusion_) {
+      b_.scene().warnings.add(path_ + ": " + p +
+                              ": occlusionTexture is not used (Whitted's ambient term has no "
+                              "occlusion)");
+      warned_occlusion_ = true;
+    }
+    // Alpha: the base colour's alpha (factor x texture x COLOR_0) against the cutoff.
+    m.alpha = static_cast<float>(std::clamp(alpha, 0.0, 1.0));
+    m.alpha_from_diffuse_texture = m.diffuse_texture >= 0;
+    if (gm.alphaMode == "MASK") {
+      m.alpha_mode = AlphaMode::kMask;
+      m.alpha_cutoff = static_cast<float>(gm.alphaCutoff);
+      if (!std::isfinite(m.alpha_cutoff) || m.alpha_cutoff < 0.f)
+        fail(p + "/alphaCutoff", "expected a non-negative number");
+    } else if (gm.alphaMode == "BLEND") {
+      m.alpha_mode = AlphaMode::kBlend;
+    } else if (gm.alphaMode != "OPAQUE" && !gm.alphaMode.empty()) {
+      fail(p + "/alphaMode", "expected 'OPAQUE', 'MASK' or 'BLEND', got '" + gm.alphaMode + "'");
+    }
+    m.double_sided = gm.doubleSided;
     id = b_.add_material(std::move(m));
     return id;
   }
 
-  uint32_t texture(const tinygltf::TextureInfo& info, const Ptr& p) {
-    const tinygltf::Texture& t = at(model_.textures, info.index, "texture", p + "/index");
-    const Ptr tp = "/textures/" + std::to_string(info.index);
+  /// A texture named inside an extension object (`key`: {"index": …, "texCoord": …}), or -1.
+  int32_t optional_texture(const tinygltf::Value& ext, const char* key, const Ptr& p,
+                           bool has_uvs) {
+    if (!ext.IsObject() || !ext.Has(key)) return -1;
+    const tinygltf::Value& info = ext.Get(key);
+    if (!info.IsObject() || !info.Has("index") || !info.Get("index").IsNumber())
+      fail(p, "expected an object with a texture 'index'");
+    const int tex_coord = info.Has("texCoord") && info.Get("texCoord").IsNumber()
+                              ? info.Get("texCoord").GetNumberAsInt()
+                              : 0;
+    tinygltf::ExtensionMap extensions;
+    if (info.Has("extensions") && info.Get("extensions").IsObject()) {
+      const tinygltf::Value& e = info.Get("extensions");
+      for (const std::string& k : e.Keys()) extensions[k] = e.Get(k);
+    }
+    return static_cast<int32_t>(
+        texture(info.Get("index").GetNumberAsInt(), tex_coord, extensions, p, false, has_uvs));
+  }
+
+  uint32_t texture(const tinygltf::TextureInfo& info, const Ptr& p, bool srgb, bool has_uvs) {
+    return texture(info.index, info.texCoord, info.extensions, p, srgb, has_uvs);
+  }
+
+  uint32_t texture(int index, int tex_coord, const tinygltf::ExtensionMap& extensions,
+                   const Ptr& p, bool srgb, bool has_uvs) {
+    const tinygltf::Texture& t = at(model_.textures, index, "texture", p + "/index");
+    const Ptr tp = "/textures/" + std::to_string(index);
     const tinygltf::Image& img = at(model_.images, t.source, "image", tp + "/source");
     const Ptr ip = "/images/" + std::to_string(t.source);
     Texture tex;
     tex.flip_v = false;  // glTF's uv (0, 0) is the first pixel, as for OIIO
-    tex.srgb = true;     // base colour textures are sRGB by the spec
+    tex.srgb = srgb;     // colour (base, emissive) is sRGB by the spec; data is linear
     tex.referenced_by = path_ + " " + p;
     const bool external = !img.uri.empty() && img.uri.rfind("data:", 0) != 0;
     if (external) {
-      tex.file = resolve_relative(path_, img.uri);
+      tex.file = resolve_relative(path_, percent_decoded(img.uri));
       std::error_code ec;
       if (!std::filesystem::is_regular_file(tex.file, ec))
         fail(ip + "/uri", "image '" + tex.file + "' does not exist");
@@ -544,8 +713,10 @@ class GltfLoader {
           s.minFilter == TINYGLTF_TEXTURE_FILTER_LINEAR)
         tex.mipmap = false;
     }
-    if (auto e = info.extensions.find("KHR_texture_transform"); e != info.extensions.end()) {
+    if (auto e = extensions.find("KHR_texture_transform"); e != extensions.end()) {
       const tinygltf::Value& v = e->second;
+      if (v.IsObject() && v.Has("texCoord") && v.Get("texCoord").IsNumber())
+        tex_coord = v.Get("texCoord").GetNumberAsInt();
       auto pair = [&](const char* key, Vec2 fallback) {
         if (!v.IsObject() || !v.Has(key) || !v.Get(key).IsArray() || v.Get(key).ArrayLen() != 2)
           return fallback;
@@ -558,7 +729,18 @@ class GltfLoader {
       const float rot = static_cast<float>(number_or(v, "rotation", 0.0));
       if (!std::isfinite(offset.x + offset.y + scale.x + scale.y + rot))
         fail(p + "/extensions/KHR_texture_transform", "expected finite numbers");
-      tex.uv_matrix = uv_transform_matrix(offset, rot, scale);
+      // The extension's README matrix turns the image the wrong way in glTF's
+      // v-down coordinates (KhronosGroup/glTF issue 1563); glTF viewers (Babylon.js,
+      // three.js, Blender's importer) turn it by -rotation in v-up terms.
+      tex.uv_matrix = uv_transform_matrix(offset, -rot, scale);
+    }
+    if (tex_coord < 0 || tex_coord > 1)
+      fail(p + "/texCoord", "TEXCOORD_" + std::to_string(tex_coord) +
+                                " is not supported (TEXCOORD_0 and TEXCOORD_1 are)");
+    tex.uv_set = tex_coord;
+    if (!has_uvs && !warned_no_uvs_) {
+      b_.scene().warnings.add(path_ + ": " + p + ": texture on a primitive without TEXCOORD_0");
+      warned_no_uvs_ = true;
     }
     return b_.add_texture(std::move(tex));
   }

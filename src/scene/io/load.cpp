@@ -52,6 +52,7 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
   if (ext == ".gltf" || ext == ".glb") {
     GltfOptions g;
     g.camera = options.camera;
+    g.default_lights = options.default_lights;
     load_gltf(builder, path, DMat4(1.0), g);
     return builder.finish();
   }
@@ -72,9 +73,12 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
     const std::string format = ext == ".obj" ? "an OBJ" : "a PLY";
     builder.scene().warnings.add(path + ": no camera in " + format +
                                  " file; using the default framing");
-    builder.scene().warnings.add(path + ": no lights in " + format +
-                                 " file; using the default point light");
-    builder.add_light(builder.default_light());
+    if (options.default_lights) {
+      builder.scene().warnings.add(path + ": no lights in " + format +
+                                   " file; using the default lights (--default-lights none: "
+                                   "none)");
+      builder.use_default_lights();
+    }
     return builder.finish();
   }
   throw InputError(path + ": unsupported scene format '" + ext +

@@ -13,6 +13,9 @@ struct LoadOptions {
   std::string camera;
   /// What the file may ask for (--limit).
   Limits limits;
+  /// glTF, OBJ and PLY files without lights: add the default headlight, key light
+  /// and ambient (SceneBuilder::use_default_lights), or render with none.
+  bool default_lights = true;
 };
 
 /// Throws InputError (naming the file) for a missing, unreadable or invalid file.
