@@ -67,6 +67,7 @@ add_library(whitted_core STATIC
   scene/geometry.cpp
   scene/limits.cpp
   scene/pbr.cpp
+  scene/polygon.cpp
   image/tonemap.cpp
   scene/scene.cpp
   scene/shapes.cpp

@@ -41,6 +41,7 @@ add_executable(whitted_tests
   scene/nff_loader_test.cpp
   scene/obj_loader_test.cpp
   scene/ply_loader_test.cpp
+  scene/polygon_test.cpp
   stress/stress_test.cpp
   test_util.cpp
 )

@@ -36,11 +36,11 @@ struct RenderArgs {
   std::string aa;  ///< none | uniform | adaptive; empty: uniform at the scene's spp
   double aa_threshold = 0.3;
   int aa_depth = 3;
-  bool reference = false;           ///< NUMERICS.md 2.1's reference settings
-  std::vector<float> error_color;   ///< R,G,B for NaN/Inf pixels; empty: the scene's
-  std::string plan_off;             ///< RenderPlan skips switched off, comma-separated, or "all"
-  std::string numerics = "robust";  ///< robust | rtg6 | textbook (NUMERICS.md baselines)
-  std::vector<std::string> limits;  ///< NAME=VALUE (scene/limits.h)
+  bool reference = false;            ///< NUMERICS.md 2.1's reference settings
+  std::vector<float> error_color;    ///< R,G,B for NaN/Inf pixels; empty: the scene's
+  std::string plan_off;              ///< RenderPlan skips switched off, comma-separated, or "all"
+  std::string numerics = "robust";   ///< robust | rtg6 | textbook (NUMERICS.md baselines)
+  std::vector<std::string> limits;   ///< NAME=VALUE (scene/limits.h)
   double exposure = kUnsetExposure;  ///< stops; unset: the scene's render.exposure
   std::string tonemap;               ///< PNG display transform; empty: the scene's, else clamp
   std::string default_lights = "camera";  ///< camera | none

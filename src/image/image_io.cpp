@@ -111,8 +111,7 @@ void write_image(const std::string& path, const Film& film, const ImageMetadata&
         bytes[i] = static_cast<uint8_t>(std::lround(linear_to_srgb(film.rgb[i]) * 255.f));
     } else {
       for (size_t i = 0; i + 2 < bytes.size(); i += 3) {
-        const Color c =
-            tonemap(Color(film.rgb[i], film.rgb[i + 1], film.rgb[i + 2]), meta.tonemap);
+        const Color c = tonemap(Color(film.rgb[i], film.rgb[i + 1], film.rgb[i + 2]), meta.tonemap);
         for (int k = 0; k < 3; ++k)
           bytes[i + k] = static_cast<uint8_t>(std::lround(linear_to_srgb(c[k]) * 255.f));
       }

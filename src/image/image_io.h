@@ -26,7 +26,7 @@ struct ImageMetadata {
   double render_time_s = 0.0;
   double build_time_ms = 0.0;
   uint64_t rays_traced = 0;
-  double exposure_ev = 0.0;          ///< already applied to the film (recorded only)
+  double exposure_ev = 0.0;           ///< already applied to the film (recorded only)
   Tonemap tonemap = Tonemap::kClamp;  ///< applied to PNG output before the sRGB curve
 };
 

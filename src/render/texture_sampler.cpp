@@ -56,7 +56,7 @@ struct TextureSampler::Impl {
   std::vector<OIIO::TextureSystem::TextureHandle*> handles;
   std::vector<OIIO::TextureOpt> options;
   std::vector<int> channels;  ///< read from the image: 1 (grey), 2 (grey, alpha), 3 or 4
-  std::vector<char> srgb;  ///< integer images the loader calls colour are sRGB-encoded
+  std::vector<char> srgb;     ///< integer images the loader calls colour are sRGB-encoded
   std::vector<std::unique_ptr<OIIO::Filesystem::IOMemReader>> proxies;
   ~Impl() {
     if (system) OIIO::TextureSystem::destroy(system);
@@ -138,7 +138,8 @@ glm::vec4 TextureSampler::lookup_rgba(uint32_t index, Vec2 uv, float width,
     c = glm::vec4(v[0], v[1], v[2], nc == 4 ? v[3] : 1.f);
   // Decoded after filtering: cheaper, and the difference is below 8-bit steps
   // except across sharp high-contrast edges. Alpha is linear in every format.
-  if (im.srgb[index]) c = glm::vec4(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b), c.a);
+  if (im.srgb[index])
+    c = glm::vec4(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b), c.a);
   return c;
 }
 

@@ -200,8 +200,8 @@ Color WhittedIntegrator<kCount>::shade_layers(const Ray& ray, Hit hit, bool foun
                                               Color weight, float travelled,
                                               const MediumStack& media, bool cull_back,
                                               TraceContext& ctx) const {
-  const Color sigma = media.size() > 0 ? scene_.materials[media.current_material()].absorption
-                                       : Color(0.f);
+  const Color sigma =
+      media.size() > 0 ? scene_.materials[media.current_material()].absorption : Color(0.f);
   const bool absorbing = max_component(sigma) > 0.f;
   Color out(0.f), through(1.f);  // what the passed layers let on
   Ray r = ray;
@@ -265,8 +265,7 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
     uint32_t by = kNoPrimitive;
     const bool blocked = kCount ? occluded(r, ctx) : intersector_.occluded_by(r, by);
     if (!blocked) return Color(1.f);
-    if (by != kNoPrimitive && !scene_.materials[g.material_of(by)].has_cutout())
-      return Color(0.f);
+    if (by != kNoPrimitive && !scene_.materials[g.material_of(by)].has_cutout()) return Color(0.f);
   }
   // Walk through transmissive occluders, attenuating by each one's kt, and
   // through cut-outs (blended: by 1 - alpha).

@@ -250,8 +250,7 @@ Scene SceneBuilder::finish() {
     if (max_component(scene_.settings.ambient) == 0.f) scene_.settings.ambient = Color(0.1f);
     // A mid-grey surround rather than black, as glTF viewers show: what mirrors
     // and metals reflect where the scene has nothing.
-    if (max_component(scene_.settings.background) == 0.f)
-      scene_.settings.background = Color(0.18f);
+    if (max_component(scene_.settings.background) == 0.f) scene_.settings.background = Color(0.18f);
     scene_.settings.default_lights = true;
   }
 

@@ -30,9 +30,9 @@ struct LightSpec {
 
 /// Per-vertex data beyond positions, normals and uvs: each empty, or one per position.
 struct MeshExtras {
-  std::span<const Vec2> uvs1;            ///< a second texture coordinate set
-  std::span<const glm::vec4> colors;     ///< linear RGBA
-  std::span<const glm::vec4> tangents;   ///< world-space unit tangent, bitangent sign in w
+  std::span<const Vec2> uvs1;           ///< a second texture coordinate set
+  std::span<const glm::vec4> colors;    ///< linear RGBA
+  std::span<const glm::vec4> tangents;  ///< world-space unit tangent, bitangent sign in w
 };
 
 class SceneBuilder {

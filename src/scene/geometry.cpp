@@ -255,8 +255,7 @@ glm::vec4 Geometry::vertex_color(const Hit& hit) const {
   return b0 * vertex_colors[v.x] + hit.b1 * vertex_colors[v.y] + hit.b2 * vertex_colors[v.z];
 }
 
-bool Geometry::tangent_frame(const Hit& hit, Vec3 n, int uv_set, Vec3& tangent,
-                             float& sign) const {
+bool Geometry::tangent_frame(const Hit& hit, Vec3 n, int uv_set, Vec3& tangent, float& sign) const {
   if (kind(hit.prim) != PrimKind::kTriangle) return false;
   const glm::uvec3 v = tri_indices[hit.prim];
   const float b0 = 1.f - hit.b1 - hit.b2;
@@ -274,8 +273,8 @@ bool Geometry::tangent_frame(const Hit& hit, Vec3 n, int uv_set, Vec3& tangent,
     const Vec2 d1 = uvs[v.y] - uvs[v.x], d2 = uvs[v.z] - uvs[v.x];
     const float det = d1.x * d2.y - d2.x * d1.y;
     if (!(std::abs(det) > 0.f)) return false;
-    t = (e1 * d2.y - e2 * d1.y) / det;                    // dp/du
-    const Vec3 dp_dv = (e2 * d1.x - e1 * d2.x) / det;      // dp/dv
+    t = (e1 * d2.y - e2 * d1.y) / det;                 // dp/du
+    const Vec3 dp_dv = (e2 * d1.x - e1 * d2.x) / det;  // dp/dv
     t -= n * glm::dot(n, t);
     // glTF's v runs down the image, so the map's +y (up) is -dp/dv.
     sign = glm::dot(glm::cross(n, t), dp_dv) > 0.f ? -1.f : 1.f;

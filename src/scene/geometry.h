@@ -44,7 +44,8 @@ class Geometry {
   std::vector<Vec3> vertex_normals;  ///< empty, or one per position (zero: use the face normal)
   std::vector<Vec2> vertex_uvs;      ///< empty, or one per position
   std::vector<Vec2> vertex_uvs1;     ///< a second set (glTF TEXCOORD_1): empty, or one per position
-  /// Linear RGBA multiplying the base colour (glTF COLOR_0, PLY colours): empty, or one per position.
+  /// Linear RGBA multiplying the base colour (glTF COLOR_0, PLY colours): empty, or one per
+  /// position.
   std::vector<glm::vec4> vertex_colors;
   /// Unit tangent (xyz) and bitangent sign (w) for normal maps: empty, or one per
   /// position (zero: derive one from the texture coordinates).

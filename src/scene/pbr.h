@@ -22,9 +22,8 @@ struct ShadingCoefficients {
   SpecularModel specular_model = SpecularModel::kPhong;
 
   static ShadingCoefficients of(const Material& m) {
-    return {m.ambient,      m.diffuse, m.specular, m.shininess,   m.reflective,
-            m.transmissive, m.ior,     m.fresnel,  m.thin_walled, m.absorption,
-            m.specular_model};
+    return {m.ambient, m.diffuse, m.specular,    m.shininess,  m.reflective,    m.transmissive,
+            m.ior,     m.fresnel, m.thin_walled, m.absorption, m.specular_model};
   }
   bool is_transmissive() const { return max_component(transmissive) > 0.f; }
 };

@@ -9,12 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace whitted {
 namespace {
 
 using nlohmann::json;
+namespace fs = std::filesystem;
 
 std::string base64(const std::string& bytes) {
   static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -263,9 +265,9 @@ TEST(GltfLoader, PunctualLightsFollowTheSpec) {
   const Light& sun = s.lights[2];
   EXPECT_EQ(sun.type, LightType::kDirectional);
   EXPECT_NEAR(sun.direction.y, -1.f, 1e-5f);
-  // A file without lights gets the default one, with a warning.
+  // A file without lights gets the default headlight and key light, with a warning.
   Scene dark = load_doc(dir, quad_document());
-  EXPECT_EQ(dark.lights.size(), 1u);
+  EXPECT_EQ(dark.lights.size(), 2u);
 }
 
 TEST(GltfLoader, MaterialsAndUnsupportedExtensions) {
@@ -438,6 +440,239 @@ TEST(GltfLoader, SharedDragonHasTheDocumentedTriangleCountAndBounds) {
   const Material& m = s.materials[s.geometry.tri_material[0]];
   EXPECT_TRUE(m.is_transmissive());
   EXPECT_GT(m.absorption.b, m.absorption.r);  // amber: blue is absorbed fastest
+}
+
+/// quad_document() seen face-on by an orthographic camera (8 x 8 pixels, all on the
+/// quad) and lit by a directional light of radiance 1 arriving at `light_deg`
+/// from the normal, or by nothing when `light_deg` is negative.
+json lit_quad_document(double light_deg) {
+  json d = quad_document();
+  d["cameras"] = json::array(
+      {{{"type", "orthographic"},
+        {"orthographic", {{"xmag", 0.4}, {"ymag", 0.4}, {"znear", 0.1}, {"zfar", 10}}}}});
+  d["nodes"] = json::array({{{"mesh", 0}}, {{"camera", 0}, {"translation", {0.5, 0.5, 2}}}});
+  d["scenes"][0]["nodes"] = {0, 1};
+  if (light_deg >= 0) {
+    const double h = light_deg * kPi / 360.0;
+    d["extensionsUsed"] = {"KHR_lights_punctual"};
+    d["extensions"]["KHR_lights_punctual"]["lights"] =
+        json::array({{{"type", "directional"}, {"intensity", kPi}}});
+    d["nodes"].push_back({{"rotation", {std::sin(h), 0, 0, std::cos(h)}},
+                          {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    d["scenes"][0]["nodes"].push_back(2);
+  }
+  d["meshes"][0]["primitives"][0]["material"] = 0;
+  return d;
+}
+
+/// A w x h RGBA PNG of one colour (8-bit values as given, no transfer curve).
+std::string solid_png(const test::TempDir& dir, const std::string& name, glm::vec4 rgba, int w = 4,
+                      int h = 4) {
+  std::vector<float> px;
+  for (int i = 0; i < w * h; ++i)
+    for (int k = 0; k < 4; ++k) px.push_back(rgba[k]);
+  const std::string path = dir.file(name);
+  write_raw_image(path, w, h, 4, px, {"R", "G", "B", "A"});
+  return path;
+}
+
+Color centre_pixel(Scene s) {
+  s.image = {8, 8};
+  RenderOptions o;
+  o.accel = "list";
+  return render(s, o).film.at(4, 4);
+}
+
+/// A material whose metallic and roughness come from a texture (G, B).
+json textured_metal_document(const test::TempDir& dir, float metal) {
+  json d = lit_quad_document(60);
+  solid_png(dir, "mr.png", {0.f, 0.f, metal, 1.f});
+  d["images"] = json::array({{{"uri", "mr.png"}}});
+  d["textures"] = json::array({{{"source", 0}}});
+  // metallicFactor left out: the spec's 1, which the texture scales.
+  d["materials"] = json::array(
+      {{{"pbrMetallicRoughness",
+         {{"baseColorFactor", {1, 0, 0, 1}}, {"metallicRoughnessTexture", {{"index", 0}}}}}}});
+  return d;
+}
+
+TEST(GltfPbr, MetallicRoughnessTextureDecidesPerHit) {
+  test::TempDir dir;
+  // Metal 0, roughness 0 from the texture: a red dielectric lit at 60 degrees
+  // returns kd (n.l) = 0.5 in red; its faint mirror sees only black.
+  const Color dielectric = centre_pixel(load_doc(dir, textured_metal_document(dir, 0.f)));
+  EXPECT_NEAR(dielectric.r, 0.5f, 1e-3f);
+  EXPECT_NEAR(dielectric.g, 0.f, 1e-3f);
+  // Metal 1: no diffuse; a smooth mirror of nothing, its highlight far from the viewer.
+  const Color metal = centre_pixel(load_doc(dir, textured_metal_document(dir, 1.f)));
+  EXPECT_LT(metal.r, 0.01f);
+}
+
+TEST(GltfPbr, EmissionIsFactorTimesTextureTimesStrength) {
+  test::TempDir dir;
+  json d = lit_quad_document(-1);
+  solid_png(dir, "e.png", {1.f, 1.f, 0.f, 1.f});
+  d["images"] = json::array({{{"uri", "e.png"}}});
+  d["textures"] = json::array({{{"source", 0}}});
+  d["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+  d["materials"] = json::array(
+      {{{"emissiveFactor", {0.25, 0.5, 1.0}},
+        {"emissiveTexture", {{"index", 0}}},
+        {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.0}}}}}}});
+  LoadOptions no_lights;
+  no_lights.default_lights = false;
+  const Color c = centre_pixel(load_doc(dir, d, no_lights));
+  EXPECT_NEAR(c.r, 1.f, 1e-4f);  // 0.25 x 1 x 4
+  EXPECT_NEAR(c.g, 2.f, 1e-4f);
+  EXPECT_NEAR(c.b, 0.f, 1e-4f);  // the texture has no blue
+}
+
+TEST(GltfPbr, VertexColoursTintTheBaseColour) {
+  test::TempDir dir;
+  json d = lit_quad_document(0);
+  std::string buf;
+  append(buf, std::vector<float>{0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0});  // green everywhere
+  d["buffers"].push_back(
+      {{"byteLength", buf.size()}, {"uri", "data:application/octet-stream;base64," + base64(buf)}});
+  d["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 0}, {"byteLength", 48}});
+  d["accessors"].push_back(
+      {{"bufferView", 4}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}});
+  d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 4;
+  d["materials"] = json::array(
+      {{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 0.5, 1, 1}}, {"metallicFactor", 0}}}}});
+  const Color c = centre_pixel(load_doc(dir, d));
+  EXPECT_GT(c.g, 0.45f);  // 0.5 x 1, plus a faint highlight
+  EXPECT_LT(c.r, 0.1f);   // 1 x 0: only the grey highlight
+  EXPECT_NEAR(c.r, c.b, 1e-5f);
+}
+
+TEST(GltfPbr, MaskCutsOutForCameraAndShadowRays) {
+  test::TempDir dir;
+  // Two quads: a cut-out one at z = 1 over an opaque one at z = 0, lit from above.
+  auto scene_with_alpha = [&](double alpha) {
+    json d = lit_quad_document(0);
+    d["materials"] = json::array(
+        {{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0}}}},
+         {{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 1, alpha}}, {"metallicFactor", 0}}},
+          {"alphaMode", "MASK"},
+          {"alphaCutoff", 0.5}}});
+    d["meshes"].push_back(d["meshes"][0]);
+    d["meshes"][1]["primitives"][0]["material"] = 1;
+    d["nodes"].push_back({{"mesh", 1}, {"translation", {0, 0, 1}}});
+    d["scenes"][0]["nodes"].push_back(3);
+    return load_doc(dir, d);
+  };
+  const Color solid = centre_pixel(scene_with_alpha(1.0));
+  EXPECT_GT(solid.b, 0.9f);  // the blue quad in front
+  EXPECT_LT(solid.r, 0.1f);
+  const Color cut = centre_pixel(scene_with_alpha(0.2));
+  // Through the cut-out to the white quad, which the light reaches through it too.
+  EXPECT_GT(cut.r, 0.9f);
+  EXPECT_GT(cut.b, 0.9f);
+}
+
+TEST(GltfPbr, BlendIsCoverageAndOneSidedMaterialsHideTheirBacks) {
+  test::TempDir dir;
+  json d = lit_quad_document(-1);
+  d["materials"] = json::array({{{"emissiveFactor", {1, 1, 1}},
+                                 {"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 0.25}}}},
+                                 {"alphaMode", "BLEND"}}});
+  LoadOptions no_lights;
+  no_lights.default_lights = false;
+  // A quarter of the emission; the rest passes to the black background.
+  EXPECT_NEAR(centre_pixel(load_doc(dir, d, no_lights)).g, 0.25f, 1e-4f);
+  // Seen from behind, a one-sided (the default) quad is not there; a double-sided one is.
+  d["materials"][0].erase("alphaMode");
+  d["nodes"][1]["translation"] = {0.5, 0.5, -2};
+  d["nodes"][1]["rotation"] = {0, 1, 0, 0};  // half a turn about y: looking along +z
+  EXPECT_NEAR(centre_pixel(load_doc(dir, d, no_lights)).g, 0.f, 1e-6f);
+  d["materials"][0]["doubleSided"] = true;
+  EXPECT_NEAR(centre_pixel(load_doc(dir, d, no_lights)).g, 1.f, 1e-4f);
+}
+
+TEST(GltfPbr, TextureTransformRotatesAsGltfViewersDo) {
+  test::TempDir dir;
+  json d = lit_quad_document(0);
+  solid_png(dir, "t.png", {1, 1, 1, 1});
+  d["images"] = json::array({{{"uri", "t.png"}}});
+  d["textures"] = json::array({{{"source", 0}}});
+  d["extensionsUsed"] = {"KHR_texture_transform", "KHR_lights_punctual"};
+  d["materials"] = json::array(
+      {{{"pbrMetallicRoughness",
+         {{"baseColorTexture",
+           {{"index", 0},
+            {"extensions",
+             {{"KHR_texture_transform", {{"rotation", kPi / 2}, {"offset", {0.5, 0}}}}}}}}}}}});
+  const Scene s = load_doc(dir, d);
+  ASSERT_EQ(s.textures.size(), 1u);
+  // KhronosGroup/glTF issue 1563: in glTF's v-down uv space a positive rotation
+  // maps (u, v) to (c u + s v, -s u + c v): (1, 0) goes to (0, -1), then the offset.
+  const glm::vec3 m = s.textures[0].uv_matrix * glm::vec3(1, 0, 1);
+  EXPECT_NEAR(m.x, 0.5f, 1e-6f);
+  EXPECT_NEAR(m.y, -1.f, 1e-6f);
+}
+
+TEST(GltfPbr, PercentEncodedImageUrisAreDecoded) {
+  test::TempDir dir;
+  json d = lit_quad_document(0);
+  solid_png(dir, "a b.png", {0, 1, 0, 1});
+  d["images"] = json::array({{{"uri", "a%20b.png"}}});
+  d["textures"] = json::array({{{"source", 0}}});
+  d["materials"] = json::array(
+      {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0}}}}});
+  const Scene s = load_doc(dir, d);
+  ASSERT_EQ(s.textures.size(), 1u);
+  EXPECT_EQ(fs::path(s.textures[0].file).filename().string(), "a b.png");
+  EXPECT_GT(centre_pixel(s).g, 0.9f);
+}
+
+TEST(GltfPbr, DefaultLightsLeaveNoCoveredPixelBlack) {
+  test::TempDir dir;
+  json d = quad_document();  // no camera, no lights: default framing and lighting
+  d["materials"] = json::array({{{"pbrMetallicRoughness", {{"metallicFactor", 0}}}}});
+  d["meshes"][0]["primitives"][0]["material"] = 0;
+  Scene s = load_doc(dir, d);
+  EXPECT_TRUE(s.settings.default_lights);
+  EXPECT_EQ(s.lights.size(), 2u);
+  s.image = {32, 24};
+  const RenderResult r = render(s, RenderOptions{});
+  size_t covered = 0;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 32; ++x) {
+      if (!r.covered[static_cast<size_t>(y) * 32 + x]) continue;
+      ++covered;
+      EXPECT_GT(max_component(r.film.at(x, y)), 0.1f) << x << "," << y;
+    }
+  EXPECT_GT(covered, 50u);
+  LoadOptions none;
+  none.default_lights = false;
+  EXPECT_TRUE(load_doc(dir, d, none).lights.empty());
+}
+
+TEST(GltfPbr, QuantizedAvocadoHasThePlainFilesTriangles) {
+  const fs::path root = fs::path(WHITTED_SHARED_DIR) / "scenes" / "gltf-samples" / "Avocado";
+  if (!fs::exists(root)) GTEST_SKIP() << "../shared/scenes/gltf-samples not present";
+  const Scene plain = load_scene((root / "glTF" / "Avocado.gltf").string());
+  const Scene quantized = load_scene((root / "glTF-Quantized" / "Avocado.gltf").string());
+  ASSERT_EQ(plain.geometry.triangle_count(), quantized.geometry.triangle_count());
+  ASSERT_EQ(plain.geometry.positions.size(), quantized.geometry.positions.size());
+  // Dequantized by the node transform: the same shape to 16-bit precision.
+  Aabb a, b;
+  for (size_t i = 0; i < plain.geometry.positions.size(); ++i) {
+    a.extend(Vec3(DVec3(plain.geometry.positions[i]) + plain.origin));
+    b.extend(Vec3(DVec3(quantized.geometry.positions[i]) + quantized.origin));
+  }
+  const float size = glm::length(a.hi - a.lo);
+  EXPECT_LT(glm::length(a.lo - b.lo), 1e-3f * size);
+  EXPECT_LT(glm::length(a.hi - b.hi), 1e-3f * size);
+  // Draco is not decoded yet: a required extension, refused with its name.
+  try {
+    load_scene((root / "glTF-Draco" / "Avocado.gltf").string());
+    ADD_FAILURE() << "the Draco file loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

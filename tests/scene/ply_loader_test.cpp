@@ -1,5 +1,7 @@
 #include "scene/io/load.h"
 
+#include "render/renderer.h"
+
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -50,7 +52,7 @@ TEST(PlyLoader, AsciiAndBinaryOfBothEndiannessesGiveTheSameMesh) {
     ASSERT_EQ(s.geometry.triangle_count(), 2u) << "the quad is fanned into two triangles";
     EXPECT_EQ(s.geometry.tri_indices[1], glm::uvec3(0, 2, 3));
     EXPECT_EQ(s.geometry.positions, scenes[0].geometry.positions);
-    EXPECT_EQ(s.lights.size(), 1u) << "default light";
+    EXPECT_EQ(s.lights.size(), 2u) << "default lights";
   }
 }
 
@@ -85,6 +87,53 @@ TEST(PlyLoader, SharedDragonHasTheBenchRaysTriangleCount) {
   const std::string dragon = std::string(WHITTED_SHARED_DIR) + "/scenes/meshes/dragon-100k.ply";
   if (!std::filesystem::exists(dragon)) GTEST_SKIP() << "../shared/scenes/meshes not present";
   EXPECT_EQ(load_scene(dragon).geometry.triangle_count(), 100000u);
+}
+
+TEST(PlyLoader, VertexColoursAndTriangleStrips) {
+  test::TempDir dir;
+  const std::string ply =
+      dir.write("strip.ply",
+                "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+                "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+                "element tristrips 1\nproperty list int int vertex_indices\nend_header\n"
+                "0 0 0 255 0 0\n1 0 0 255 0 0\n0 1 0 0 255 0\n1 1 0 0 255 0\n2 2 0 0 0 255\n"
+                "6 0 1 2 3 -1 4\n");
+  const Scene s = load_scene(ply);
+  // 0 1 2 3 is two triangles of alternating winding; the restart leaves 4 alone.
+  ASSERT_EQ(s.geometry.triangle_count(), 2u);
+  EXPECT_EQ(s.geometry.tri_indices[0], glm::uvec3(0, 1, 2));
+  EXPECT_EQ(s.geometry.tri_indices[1], glm::uvec3(2, 1, 3));
+  ASSERT_EQ(s.geometry.vertex_colors.size(), 5u);
+  EXPECT_FLOAT_EQ(s.geometry.vertex_colors[0].r, 1.f);
+  EXPECT_FLOAT_EQ(s.geometry.vertex_colors[2].g, 1.f);
+  EXPECT_FLOAT_EQ(s.geometry.vertex_colors[4].b, 1.f);
+  EXPECT_FLOAT_EQ(s.geometry.vertex_colors[4].r, 0.f);
+  // Colours tint the diffuse colour in the image.
+  Scene lit = s;
+  lit.image = {16, 16};
+  const RenderResult r = render(lit, RenderOptions{});
+  double red = 0, green = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      red += r.film.at(x, y).r;
+      green += r.film.at(x, y).g;
+    }
+  EXPECT_GT(red, 0.1);
+  EXPECT_GT(green, 0.1);
+}
+
+TEST(PlyLoader, PointCloudsAreAnErrorLikeObjWithoutFaces) {
+  test::TempDir dir;
+  const std::string ply = dir.write("points.ply",
+                                    "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                    "property float y\nproperty float z\nend_header\n"
+                                    "0 0 0\n1 0 0\n");
+  try {
+    load_scene(ply);
+    ADD_FAILURE() << "a point cloud loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no faces"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -9,9 +9,12 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 namespace whitted {
@@ -30,8 +33,8 @@ using Ptr = std::string;
 /// Extensions whose meaning we map; any other in extensionsUsed gets a warning,
 /// in extensionsRequired an error (the spec forbids rendering without them).
 const std::set<std::string> kSupportedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_transmission", "KHR_materials_ior",
-    "KHR_materials_volume", "KHR_texture_transform", "KHR_materials_emissive_strength",
+    "KHR_lights_punctual",  "KHR_materials_transmission", "KHR_materials_ior",
+    "KHR_materials_volume", "KHR_texture_transform",      "KHR_materials_emissive_strength",
     "KHR_mesh_quantization"};
 
 /// Keeps encoded image bytes as they are: OpenImageIO decodes them later, and
@@ -87,6 +90,7 @@ class GltfLoader {
     const std::string text = binary ? std::string() : read_file(path_);
     if (!binary && text.find_first_not_of(" \t\r\n") == std::string::npos)
       throw InputError(path_ + ": empty file (expected a glTF JSON document)");
+    check_required_extensions(binary ? glb_json_chunk() : text);
     const bool ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
                            : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
     if (!ok) {
@@ -157,6 +161,43 @@ class GltfLoader {
     DMat4 world;
   };
   std::vector<CameraNode> cameras_;  ///< depth-first order
+
+  /// The JSON chunk of a GLB file, or "" when the header is not one (tinygltf
+  /// then reports what is wrong).
+  std::string glb_json_chunk() const {
+    std::ifstream in(path_, std::ios::binary);
+    unsigned char head[20];
+    if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return {};
+    auto u32 = [&](int at) {
+      return uint32_t(head[at]) | uint32_t(head[at + 1]) << 8 | uint32_t(head[at + 2]) << 16 |
+             uint32_t(head[at + 3]) << 24;
+    };
+    if (std::memcmp(head, "glTF", 4) != 0 || std::memcmp(head + 16, "JSON", 4) != 0) return {};
+    const uint32_t length = u32(12);
+    std::error_code ec;
+    if (length > std::filesystem::file_size(path_, ec)) return {};
+    std::string json(length, '\0');
+    if (!in.read(json.data(), length)) return {};
+    return json;
+  }
+
+  /// Refuses a file that requires an extension we do not decode, with its name,
+  /// before tinygltf reads its buffers (it would fail on them with a message
+  /// about accessors, or read data it does not understand).
+  void check_required_extensions(const std::string& json_text) const {
+    const nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
+    if (!doc.is_object()) return;  // tinygltf reports the syntax error
+    if (!doc.contains("extensionsRequired")) return;
+    const nlohmann::json& required = doc.at("extensionsRequired");
+    if (!required.is_array()) return;
+    size_t i = 0;
+    for (const nlohmann::json& e : required) {
+      if (e.is_string() && !kSupportedExtensions.count(e.get<std::string>()))
+        throw InputError(path_ + ": /extensionsRequired/" + std::to_string(i) + ": extension '" +
+                         e.get<std::string>() + "' is not supported");
+      ++i;
+    }
+  }
 
   [[noreturn]] void fail(const Ptr& ptr, const std::string& what) const {
     throw InputError(path_ + ": " + ptr + ": " + what);
@@ -371,12 +412,12 @@ class GltfLoader {
                                 int alt_type = -1) const {
     auto it = attributes.find(name);
     if (it == attributes.end()) return {};
-    const tinygltf::Accessor& a = at(model_.accessors, it->second, "accessor",
-                                     p + "/attributes/" + name);
+    const tinygltf::Accessor& a =
+        at(model_.accessors, it->second, "accessor", p + "/attributes/" + name);
     const int t = alt_type >= 0 && a.type == alt_type ? alt_type : type;
     comps = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(t));
-    std::vector<double> v = read_accessor(it->second, p + "/attributes/" + name, t,
-                                          kAnyComponent, name);
+    std::vector<double> v =
+        read_accessor(it->second, p + "/attributes/" + name, t, kAnyComponent, name);
     if (v.size() != nv * static_cast<size_t>(comps))
       fail(p + "/attributes/" + name, "count differs from POSITION");
     return v;
@@ -410,7 +451,8 @@ class GltfLoader {
                                               TINYGLTF_TYPE_VEC3, kAnyComponent, "POSITION");
       const size_t nv = pos.size() / 3;
       int comps = 0;
-      std::vector<double> n = attribute(prim.attributes, "NORMAL", p, TINYGLTF_TYPE_VEC3, nv, comps);
+      std::vector<double> n =
+          attribute(prim.attributes, "NORMAL", p, TINYGLTF_TYPE_VEC3, nv, comps);
       // Morph targets at the weights in force (animations are not played).
       for (size_t ti = 0; ti < prim.targets.size() && ti < weights.size(); ++ti) {
         const double w = weights[ti];
@@ -455,15 +497,16 @@ class GltfLoader {
       std::vector<glm::vec4> colors;
       {
         int c = 0;
-        const std::vector<double> col = attribute(prim.attributes, "COLOR_0", p,
-                                                  TINYGLTF_TYPE_VEC3, nv, c, TINYGLTF_TYPE_VEC4);
+        const std::vector<double> col =
+            attribute(prim.attributes, "COLOR_0", p, TINYGLTF_TYPE_VEC3, nv, c, TINYGLTF_TYPE_VEC4);
         if (!col.empty()) {
           colors.resize(nv);
           for (size_t i = 0; i < nv; ++i) {
             glm::vec4 v(1.f);
             for (int k = 0; k < c; ++k)
               v[k] = static_cast<float>(col[i * static_cast<size_t>(c) + static_cast<size_t>(k)]);
-            colors[i] = std::isfinite(v.x + v.y + v.z + v.w) ? glm::clamp(v, 0.f, 1e4f) : glm::vec4(1.f);
+            colors[i] =
+                std::isfinite(v.x + v.y + v.z + v.w) ? glm::clamp(v, 0.f, 1e4f) : glm::vec4(1.f);
           }
         }
       }
@@ -585,12 +628,12 @@ class GltfLoader {
     if (!std::isfinite(alpha)) fail(p + "/pbrMetallicRoughness", "expected finite factors");
     if (pbr.metallicRoughnessTexture.index >= 0)
       mp.metallic_roughness_texture = static_cast<int32_t>(
-          texture(pbr.metallicRoughnessTexture, p + "/pbrMetallicRoughness/metallicRoughnessTexture",
-                  false, has_uvs));
+          texture(pbr.metallicRoughnessTexture,
+                  p + "/pbrMetallicRoughness/metallicRoughnessTexture", false, has_uvs));
     if (auto e = gm.extensions.find("KHR_materials_transmission"); e != gm.extensions.end())
-      mp.transmission_texture =
-          optional_texture(e->second, "transmissionTexture",
-                           p + "/extensions/KHR_materials_transmission/transmissionTexture", has_uvs);
+      mp.transmission_texture = optional_texture(
+          e->second, "transmissionTexture",
+          p + "/extensions/KHR_materials_transmission/transmissionTexture", has_uvs);
     Material m = classify_gltf_material(mp);
     m.pbr = static_cast<const PbrParams&>(mp);
     if (pbr.baseColorTexture.index >= 0)
@@ -598,9 +641,9 @@ class GltfLoader {
           pbr.baseColorTexture, p + "/pbrMetallicRoughness/baseColorTexture", true, has_uvs));
     // Emission: factor x texture x KHR_materials_emissive_strength.
     if (gm.emissiveFactor.size() == 3) {
-      m.emission = Color(static_cast<float>(gm.emissiveFactor[0]),
-                         static_cast<float>(gm.emissiveFactor[1]),
-                         static_cast<float>(gm.emissiveFactor[2]));
+      m.emission =
+          Color(static_cast<float>(gm.emissiveFactor[0]), static_cast<float>(gm.emissiveFactor[1]),
+                static_cast<float>(gm.emissiveFactor[2]));
       if (!std::isfinite(m.emission.r + m.emission.g + m.emission.b) ||
           glm::any(glm::lessThan(m.emission, Color(0.f))))
         fail(p + "/emissiveFactor", "expected three non-negative numbers");
@@ -613,14 +656,14 @@ class GltfLoader {
       m.emission *= static_cast<float>(strength);
     }
     if (gm.emissiveTexture.index >= 0) {
-      m.emission_texture = static_cast<int32_t>(
-          texture(gm.emissiveTexture, p + "/emissiveTexture", true, has_uvs));
+      m.emission_texture =
+          static_cast<int32_t>(texture(gm.emissiveTexture, p + "/emissiveTexture", true, has_uvs));
       if (gm.emissiveFactor.size() != 3) m.emission = Color(0.f);  // the spec's default factor
     }
     if (gm.normalTexture.index >= 0) {
-      m.normal_texture = static_cast<int32_t>(texture(
-          gm.normalTexture.index, gm.normalTexture.texCoord, gm.normalTexture.extensions,
-          p + "/normalTexture", false, has_uvs));
+      m.normal_texture = static_cast<int32_t>(
+          texture(gm.normalTexture.index, gm.normalTexture.texCoord, gm.normalTexture.extensions,
+                  p + "/normalTexture", false, has_uvs));
       m.normal_scale = static_cast<float>(gm.normalTexture.scale);
       if (!std::isfinite(m.normal_scale)) fail(p + "/normalTexture/scale", "expected a number");
     }
@@ -671,8 +714,8 @@ class GltfLoader {
     return texture(info.index, info.texCoord, info.extensions, p, srgb, has_uvs);
   }
 
-  uint32_t texture(int index, int tex_coord, const tinygltf::ExtensionMap& extensions,
-                   const Ptr& p, bool srgb, bool has_uvs) {
+  uint32_t texture(int index, int tex_coord, const tinygltf::ExtensionMap& extensions, const Ptr& p,
+                   bool srgb, bool has_uvs) {
     const tinygltf::Texture& t = at(model_.textures, index, "texture", p + "/index");
     const Ptr tp = "/textures/" + std::to_string(index);
     const tinygltf::Image& img = at(model_.images, t.source, "image", tp + "/source");

@@ -1,5 +1,7 @@
 #include "scene/io/obj_loader.h"
 
+#include "scene/polygon.h"
+
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -34,12 +36,14 @@ class RegularMtlReader : public tinyobj::MaterialReader {
     std::ifstream in;
     if (std::filesystem::is_regular_file(file, ec)) in.open(file);
     if (!in.is_open()) {
-      *warning += "Material file [ " + file.string() + " ] not found or not a regular file\n";
+      missing.push_back(file.string());
       return false;
     }
     tinyobj::LoadMtl(names, materials, &in, warning, error);
     return true;
   }
+
+  std::vector<std::string> missing;  ///< mtllib files that could not be opened
 
  private:
   std::filesystem::path dir_;
@@ -54,12 +58,17 @@ Material from_mtl(const tinyobj::material_t& m) {
   out.specular = to_color(m.specular);
   out.shininess = static_cast<float>(std::max(0.0, static_cast<double>(m.shininess)));
   if (m.illum >= 3) out.reflective = out.specular;
+  const float d = static_cast<float>(std::clamp(static_cast<double>(m.dissolve), 0.0, 1.0));
   if (m.illum == 4 || m.illum == 6 || m.illum == 7) {
-    float d = static_cast<float>(std::clamp(static_cast<double>(m.dissolve), 0.0, 1.0));
     out.transmissive = Color(d < 1.f ? 1.f - d : 1.f);
     out.ior = m.ior > 0 ? static_cast<float>(m.ior) : 1.5f;
     out.fresnel = m.illum != 4;
+  } else if (d < 1.f) {
+    // Dissolve on an opaque model: coverage, the rest of the light passing straight on.
+    out.alpha_mode = AlphaMode::kBlend;
+    out.alpha = d;
   }
+  out.emission = to_color(m.emission);
   return out;
 }
 
@@ -85,23 +94,68 @@ void check_vertex_numbers(const std::string& path) {
   }
 }
 
-/// map_Kd with its -s (scale), -o (offset) and -clamp options.
-Texture map_kd(const tinyobj::material_t& m, const std::string& dir, const std::string& obj) {
+/// An MTL texture map (map_Kd, map_Ke, map_d, map_Bump) with its -s (scale),
+/// -o (offset) and -clamp options; nullopt, with one warning, when the file is missing.
+std::optional<Texture> texture_map(const std::string& texname, const tinyobj::texture_option_t& o,
+                                   const char* keyword, const tinyobj::material_t& m,
+                                   const std::string& dir, const std::string& obj,
+                                   Warnings& warnings) {
   Texture t;
-  std::string name = m.diffuse_texname;
+  std::string name = texname;
   std::replace(name.begin(), name.end(), '\\', '/');  // files written on Windows
   t.file = (std::filesystem::path(dir) / name).lexically_normal().string();
-  t.referenced_by = obj + " material '" + m.name + "' map_Kd";
+  t.referenced_by = obj + " material '" + m.name + "' " + keyword;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(t.file, ec))
-    throw InputError(obj + ": material '" + m.name + "': map_Kd '" + t.file + "' does not exist");
-  const tinyobj::texture_option_t& o = m.diffuse_texopt;
+  if (!std::filesystem::is_regular_file(t.file, ec)) {
+    warnings.add(obj + ": material '" + m.name + "': " + keyword + " '" + t.file +
+                 "' does not exist; drawn without it" +
+                 (std::string(keyword) == "map_Kd" ? " in placeholder magenta" : ""));
+    return std::nullopt;
+  }
   if (o.clamp) t.wrap_s = t.wrap_t = TextureWrap::kClamp;
   const float su = static_cast<float>(o.scale[0]), sv = static_cast<float>(o.scale[1]);
   const float ou = static_cast<float>(o.origin_offset[0]),
               ov = static_cast<float>(o.origin_offset[1]);
   if (std::isfinite(su + sv + ou + ov)) t.uv_matrix = uv_transform_matrix({ou, ov}, 0.f, {su, sv});
   return t;
+}
+
+/// The textures of an MTL material: map_Kd multiplies the diffuse colour,
+/// map_Ke the emission, map_d (first channel) cuts out where it is below 0.5,
+/// and map_Bump (a height map) is named in a warning: only normal maps are used.
+/// Returns whether any texture reads texture coordinates.
+bool add_mtl_textures(SceneBuilder& builder, const tinyobj::material_t& m, const std::string& dir,
+                      const std::string& obj, Material& mat) {
+  Warnings& w = builder.scene().warnings;
+  bool any = false;
+  if (!m.diffuse_texname.empty()) {
+    if (auto t = texture_map(m.diffuse_texname, m.diffuse_texopt, "map_Kd", m, dir, obj, w)) {
+      mat.diffuse_texture = static_cast<int32_t>(builder.add_texture(std::move(*t)));
+      any = true;
+    } else {
+      mat.diffuse = mat.ambient = Color(1.f, 0.f, 1.f);  // as Blender shows a missing image
+    }
+  }
+  if (!m.emissive_texname.empty()) {
+    if (auto t = texture_map(m.emissive_texname, m.emissive_texopt, "map_Ke", m, dir, obj, w)) {
+      mat.emission_texture = static_cast<int32_t>(builder.add_texture(std::move(*t)));
+      if (!mat.is_emissive()) mat.emission = Color(1.f);  // map_Ke without Ke: the map itself
+      any = true;
+    }
+  }
+  if (!m.alpha_texname.empty()) {
+    if (auto t = texture_map(m.alpha_texname, m.alpha_texopt, "map_d", m, dir, obj, w)) {
+      t->srgb = false;  // coverage is data
+      mat.alpha_texture = static_cast<int32_t>(builder.add_texture(std::move(*t)));
+      mat.alpha_mode = AlphaMode::kMask;
+      mat.alpha_cutoff = 0.5f;
+      any = true;
+    }
+  }
+  if (!m.bump_texname.empty())
+    w.add(obj + ": material '" + m.name +
+          "': map_Bump (a height map) is not used; give a normal map in a glTF or JSON scene");
+  return any;
 }
 
 }  // namespace
@@ -118,10 +172,22 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   {
     std::ifstream in(path);
     RegularMtlReader mtl(std::filesystem::path(path).parent_path());
+    // Polygons are triangulated here (ear clipping), not by tinyobjloader's fan.
     if (!in || !tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &in, &mtl,
-                                 /*triangulate=*/true, /*default_vcols_fallback=*/false)) {
+                                 /*triangulate=*/false, /*default_vcols_fallback=*/false)) {
       while (!error.empty() && (error.back() == '\n' || error.back() == '\r')) error.pop_back();
       throw InputError(path + ": invalid OBJ: " + (error.empty() ? "parse failed" : error));
+    }
+    for (const std::string& f : mtl.missing)
+      builder.scene().warnings.add(path + ": mtllib '" + f +
+                                   "' not found; its materials are the default grey");
+    if (!mtl.missing.empty()) {
+      // tinyobjloader's own lines about the same files say it again, less clearly.
+      std::string kept, line;
+      std::istringstream lines(warning);
+      while (std::getline(lines, line))
+        if (line.find("aterial") == std::string::npos) kept += line + "\n";
+      warning = kept;
     }
   }
   if (!warning.empty()) {
@@ -141,10 +207,7 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
     const std::string dir = std::filesystem::path(path).parent_path().string();
     for (const tinyobj::material_t& m : materials) {
       Material mat = from_mtl(m);
-      if (!m.diffuse_texname.empty()) {
-        mat.diffuse_texture = static_cast<int32_t>(builder.add_texture(map_kd(m, dir, path)));
-        textured = true;
-      }
+      textured = add_mtl_textures(builder, m, dir, path, mat) || textured;
       mtl_ids.push_back(builder.add_material(std::move(mat)));
     }
   }
@@ -188,21 +251,27 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
       positions[i] = DVec3(xf * glm::dvec4(attrib.vertices[3 * i], attrib.vertices[3 * i + 1],
                                            attrib.vertices[3 * i + 2], 1.0));
   }
+  std::vector<uint32_t> corner;
+  std::vector<DVec3> corner_pos;
+  std::vector<glm::uvec3> local;
   for (const tinyobj::shape_t& shape : shapes) {
     size_t offset = 0;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
       const size_t fv = shape.mesh.num_face_vertices[f];
-      if (fv != 3)
+      if (fv < 3)
         throw InputError(path + ": shape '" + shape.name + "' face " + std::to_string(f) +
                          ": expected at least 3 vertices, got " + std::to_string(fv));
-      glm::uvec3 tri;
-      for (size_t k = 0; k < 3; ++k) {
+      if (offset + fv > shape.mesh.indices.size())
+        throw InputError(path + ": shape '" + shape.name + "' face " + std::to_string(f) +
+                         ": more corners than indices");
+      corner.resize(fv);
+      for (size_t k = 0; k < fv; ++k) {
         const tinyobj::index_t idx = shape.mesh.indices[offset + k];
         if (idx.vertex_index < 0 || static_cast<size_t>(idx.vertex_index) >= nv)
           throw InputError(path + ": shape '" + shape.name + "' face " + std::to_string(f) +
                            ": vertex index out of range");
         if (!split) {
-          tri[k] = static_cast<uint32_t>(idx.vertex_index);
+          corner[k] = static_cast<uint32_t>(idx.vertex_index);
           continue;
         }
         if (idx.normal_index >= 0 && static_cast<size_t>(idx.normal_index) >= nn)
@@ -236,9 +305,8 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
             uvs.push_back(uv);
           }
         }
-        tri[k] = it->second;
+        corner[k] = it->second;
       }
-      if (flip) std::swap(tri.y, tri.z);
       uint32_t m = 0;
       if (material) {
         m = *material;
@@ -246,8 +314,20 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
         int id = shape.mesh.material_ids.empty() ? -1 : shape.mesh.material_ids[f];
         m = id >= 0 && static_cast<size_t>(id) < mtl_ids.size() ? mtl_ids[id] : 0;
       }
-      faces.push_back(tri);
-      face_material.push_back(m);
+      local.clear();
+      if (fv == 3) {
+        local.emplace_back(0, 1, 2);
+      } else {
+        corner_pos.resize(fv);
+        for (size_t k = 0; k < fv; ++k) corner_pos[k] = positions[corner[k]];
+        triangulate_polygon(corner_pos, local);
+      }
+      for (const glm::uvec3& l : local) {
+        glm::uvec3 tri(corner[l.x], corner[l.y], corner[l.z]);
+        if (flip) std::swap(tri.y, tri.z);
+        faces.push_back(tri);
+        face_material.push_back(m);
+      }
       offset += fv;
     }
   }

@@ -1,5 +1,7 @@
 #include "scene/io/ply_loader.h"
 
+#include "scene/polygon.h"
+
 #include "scene/io/load.h"
 
 #include <bit>
@@ -242,9 +244,13 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   Body body(path, data, pos, format);
   std::vector<DVec3> positions, normals;
   std::vector<glm::uvec3> faces;
-  bool have_normals = false;
+  std::vector<glm::vec4> colors;
+  std::vector<DVec3> corner_pos;
+  bool have_normals = false, have_colors = false;
+  int ired = -1, igreen = -1, iblue = -1, ialpha = -1;
   for (const Element& e : elements) {
-    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    const bool is_vertex = e.name == "vertex";
+    const bool is_strips = e.name == "tristrips", is_face = e.name == "face" || is_strips;
     int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, ilist = -1;
     for (size_t k = 0; k < e.properties.size(); ++k) {
       const std::string& n = e.properties[k].name;
@@ -254,15 +260,21 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
       if (is_vertex && n == "nx") inx = int(k);
       if (is_vertex && n == "ny") iny = int(k);
       if (is_vertex && n == "nz") inz = int(k);
+      if (is_vertex && (n == "red" || n == "diffuse_red")) ired = int(k);
+      if (is_vertex && (n == "green" || n == "diffuse_green")) igreen = int(k);
+      if (is_vertex && (n == "blue" || n == "diffuse_blue")) iblue = int(k);
+      if (is_vertex && n == "alpha") ialpha = int(k);
       if (is_face && (n == "vertex_indices" || n == "vertex_index") && e.properties[k].is_list)
         ilist = int(k);
     }
     if (is_vertex) {
       if (ix < 0 || iy < 0 || iz < 0) throw InputError(path + ": vertex element lacks x, y or z");
       have_normals = inx >= 0 && iny >= 0 && inz >= 0;
+      have_colors = ired >= 0 && igreen >= 0 && iblue >= 0;
       positions.reserve(e.count);
     }
-    if (is_face && ilist < 0) throw InputError(path + ": face element lacks a vertex_indices list");
+    if (is_face && ilist < 0)
+      throw InputError(path + ": " + e.name + " element lacks a vertex_indices list");
     if (e.properties.empty()) continue;  // nothing to read, however many it declares
     std::vector<double> values(e.properties.size());
     std::vector<uint32_t> polygon;
@@ -281,6 +293,10 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
         for (int v = 0; v < static_cast<int>(n); ++v) {
           const double idx = body.read(p.type, "the face list");
           if (int(k) == ilist) {
+            if (is_strips && idx == -1) {  // a strip restarts
+              polygon.push_back(UINT32_MAX);
+              continue;
+            }
             if (!(idx >= 0) || idx >= static_cast<double>(positions.size()))
               throw InputError(path + ": face " + std::to_string(i) + ": vertex index " +
                                number_text(idx) + " out of range (" +
@@ -288,13 +304,34 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
             polygon.push_back(static_cast<uint32_t>(idx));
           }
         }
-        if (int(k) == ilist) {
+        if (int(k) == ilist && is_strips) {
+          // Alternate windings, as every strip; -1 starts a new strip.
+          size_t start = 0;
+          for (size_t v = 0; v < polygon.size(); ++v) {
+            if (polygon[v] == UINT32_MAX) {
+              start = v + 1;
+              continue;
+            }
+            if (v < start + 2) continue;
+            const uint32_t a = polygon[v - 2], b = polygon[v - 1], c = polygon[v];
+            const glm::uvec3 t = (v - start) % 2 == 0 ? glm::uvec3(a, b, c) : glm::uvec3(b, a, c);
+            if (a != b && b != c && a != c) faces.push_back(t);
+          }
+        } else if (int(k) == ilist) {
           if (polygon.size() < 3)
             throw InputError(path + ": face " + std::to_string(i) +
                              ": expected at least 3 vertices, got " +
                              std::to_string(polygon.size()));
-          for (size_t v = 1; v + 1 < polygon.size(); ++v)
-            faces.push_back({polygon[0], polygon[v], polygon[v + 1]});
+          if (polygon.size() == 3) {
+            faces.push_back({polygon[0], polygon[1], polygon[2]});
+          } else {
+            corner_pos.resize(polygon.size());
+            for (size_t v = 0; v < polygon.size(); ++v) corner_pos[v] = positions[polygon[v]];
+            const size_t first = faces.size();
+            triangulate_polygon(corner_pos, faces);
+            for (size_t f = first; f < faces.size(); ++f)
+              faces[f] = glm::uvec3(polygon[faces[f].x], polygon[faces[f].y], polygon[faces[f].z]);
+          }
         }
       }
       if (is_vertex) {
@@ -303,6 +340,21 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
           throw InputError(path + ": vertex " + std::to_string(i) + ": not a finite number");
         positions.push_back(DVec3(xf * glm::dvec4(p, 1.0)));
         if (have_normals) normals.push_back(DVec3(values[inx], values[iny], values[inz]));
+        if (have_colors) {
+          // Integer colours are 8- or 16-bit display values (sRGB); floats are linear.
+          auto channel = [&](int at, bool srgb) {
+            const Type t = e.properties[static_cast<size_t>(at)].type;
+            const double full = t == Type::kU8 ? 255.0 : t == Type::kU16 ? 65535.0 : 1.0;
+            double v =
+                std::clamp(values[static_cast<size_t>(at)] / full, 0.0, full == 1.0 ? 1e4 : 1.0);
+            if (!std::isfinite(v)) v = 1.0;
+            if (srgb && full != 1.0)
+              v = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+            return static_cast<float>(v);
+          };
+          colors.emplace_back(channel(ired, true), channel(igreen, true), channel(iblue, true),
+                              ialpha >= 0 ? channel(ialpha, false) : 1.f);
+        }
       }
     }
   }
@@ -310,8 +362,14 @@ void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   for (DVec3& n : normals) n = is_finite(n) ? nxf * n : DVec3(0.0);
   if (glm::determinant(DMat3(xf)) < 0)
     for (glm::uvec3& f : faces) std::swap(f.y, f.z);
+  if (faces.empty())
+    throw InputError(path +
+                     ": no faces (expected a 'face' or 'tristrips' element with "
+                     "triangles; points are not rendered)");
   const uint32_t mats[1] = {material.value_or(0)};
-  builder.add_mesh(positions, faces, normals, mats);
+  MeshExtras extras;
+  extras.colors = colors;
+  builder.add_mesh(positions, faces, normals, {}, mats, extras);
 }
 
 }  // namespace whitted
