@@ -24,6 +24,7 @@ add_executable(whitted_tests
   image/flip_test.cpp
   image/metrics_test.cpp
   image/image_io_test.cpp
+  image/tonemap_test.cpp
   render/optics_test.cpp
   render/medium_stack_test.cpp
   render/adaptive_sampler_test.cpp
@@ -31,6 +32,7 @@ add_executable(whitted_tests
   render/plan_test.cpp
   render/real_scenes_test.cpp
   render/render_test.cpp
+  render/surface_outputs_test.cpp
   render/resume_test.cpp
   render/sampler_test.cpp
   render/spd_sampling_test.cpp

@@ -18,7 +18,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 namespace whitted {
@@ -40,6 +42,94 @@ std::string recorded_command_line(const std::string& command_line) {
   while (in >> word)
     if (word != "--partial" && word != "--resume") out += (out.empty() ? "" : " ") + word;
   return out;
+}
+
+const char* const kSurfaceAovs[] = {"depth", "normal", "albedo", "id", "position"};
+
+/// The surface AOVs asked for, in the documented order; sets `cost`.
+std::vector<std::string> surface_aov_names(const std::string& list, bool& cost) {
+  std::stringstream ss(list);
+  std::string item;
+  std::set<std::string> asked;
+  while (std::getline(ss, item, ',')) {
+    if (item == "cost") {
+      cost = true;
+      continue;
+    }
+    if (std::find(std::begin(kSurfaceAovs), std::end(kSurfaceAovs), item) == std::end(kSurfaceAovs))
+      throw InputError("--aov: unknown AOV '" + item +
+                       "' (expected: cost, depth, normal, albedo, id, position)");
+    asked.insert(item);
+  }
+  std::vector<std::string> out;
+  for (const char* name : kSurfaceAovs)
+    if (asked.count(name)) out.push_back(name);
+  return out;
+}
+
+/// EXR channels of the surface AOVs (OpenEXR's names where it has them: Z, N, P).
+void add_surface_aovs(const RenderResult& r, const std::vector<std::string>& names,
+                      std::deque<std::vector<float>>& planes, std::vector<NamedChannel>& out) {
+  const RenderResult::SurfaceAovs& s = r.surface;
+  auto plane = [&](const std::string& channel, auto value) {
+    std::vector<float> p(s.depth.size());
+    for (size_t i = 0; i < p.size(); ++i) p[i] = value(i);
+    planes.push_back(std::move(p));
+    out.push_back({channel, &planes.back()});
+  };
+  for (const std::string& n : names) {
+    if (n == "depth") plane("Z", [&](size_t i) { return s.depth[i]; });
+    if (n == "id") plane("id", [&](size_t i) { return s.object[i]; });
+    for (int k = 0; k < 3; ++k) {
+      const char* axis[] = {"X", "Y", "Z"};
+      const char* rgb[] = {"R", "G", "B"};
+      if (n == "normal")
+        plane(std::string("N.") + axis[k], [&](size_t i) { return s.normal[i][k]; });
+      if (n == "position")
+        plane(std::string("P.") + axis[k], [&](size_t i) { return s.position[i][k]; });
+      if (n == "albedo")
+        plane(std::string("albedo.") + rgb[k], [&](size_t i) { return s.albedo[i][k]; });
+    }
+  }
+}
+
+/// PNG previews: depth as 1 - (z - near) / (far - near) over the covered pixels,
+/// normals as 0.5 + 0.5 n, albedo sRGB-encoded, ids in distinct colours,
+/// positions scaled into the covered pixels' bounds.
+void write_surface_previews(const std::string& output, const RenderResult& r,
+                            const std::vector<std::string>& names, int w, int h) {
+  const RenderResult::SurfaceAovs& s = r.surface;
+  const size_t n = static_cast<size_t>(w) * h;
+  float near = kInfinity, far = 0.f;
+  Vec3 lo(kInfinity), hi(-kInfinity);
+  for (size_t i = 0; i < n; ++i)
+    if (s.depth[i] < kInfinity) {
+      near = std::min(near, s.depth[i]);
+      far = std::max(far, s.depth[i]);
+      lo = glm::min(lo, s.position[i]);
+      hi = glm::max(hi, s.position[i]);
+    }
+  for (const std::string& name : names) {
+    std::vector<float> px(n * 3, 0.f);
+    for (size_t i = 0; i < n; ++i) {
+      if (!(s.depth[i] < kInfinity)) continue;
+      Vec3 c(0.f);
+      if (name == "depth") c = Vec3(far > near ? 1.f - (s.depth[i] - near) / (far - near) : 1.f);
+      if (name == "normal") c = 0.5f + 0.5f * s.normal[i];
+      if (name == "albedo")
+        c = Vec3(linear_to_srgb(s.albedo[i].r), linear_to_srgb(s.albedo[i].g),
+                 linear_to_srgb(s.albedo[i].b));
+      if (name == "position") c = (s.position[i] - lo) / glm::max(hi - lo, Vec3(1e-30f));
+      if (name == "id") {
+        // A fixed hash of the index, so an object keeps its colour between renders.
+        uint32_t x = static_cast<uint32_t>(s.object[i]) * 2654435761u;
+        x ^= x >> 15;
+        c = Vec3(float(x & 255u), float((x >> 8) & 255u), float((x >> 16) & 255u)) / 255.f;
+      }
+      for (int k = 0; k < 3; ++k) px[i * 3 + k] = c[k];
+    }
+    write_raw_image(sibling(output, "." + name + ".png"), w, h, 3, px, {"R", "G", "B"});
+  }
 }
 
 /// Warns when more than 5 % of the pixels the camera sees come out of the PNG
@@ -101,7 +191,11 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
                   "Embree spheres: native (its own primitive) or user (ours)")
       ->check(CLI::IsMember({"native", "user"}));
   cmd->add_option("--aov", a.aov,
-                  "Extra outputs: cost (nodes visited + primitive tests per pixel)");
+                  "Extra EXR channels, comma-separated: cost (nodes visited + primitive tests "
+                  "per pixel), depth (Z), normal (N.X N.Y N.Z), albedo (albedo.R/G/B), id "
+                  "(object index), position (P.X P.Y P.Z)");
+  cmd->add_flag("--aov-png", a.aov_png,
+                "Also write PNG previews of the surface AOVs: OUT.depth.png, OUT.normal.png, ...");
   cmd->add_option("--versus", a.versus,
                   "With --aov cost: also write the cost difference against this structure");
   cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")
@@ -153,6 +247,9 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
                   "light placed from the camera, and ambient) or none")
       ->check(CLI::IsMember({"camera", "none"}))
       ->default_val(a.default_lights);
+  cmd->add_option("--environment", a.environment,
+                  "An equirectangular image (EXR, HDR, PNG, ...) seen by rays that leave the "
+                  "scene (camera, reflection, refraction), replacing render.environment");
   cmd->add_flag("-q,--quiet", a.quiet, "No progress bar and no summary line");
   cmd->add_option("--progress", a.progress,
                   "Progress on stderr: bar (on a terminal), lines ('rendering: 12/300' per "
@@ -184,15 +281,12 @@ RenderJob prepare_render(const RenderArgs& a) {
                      ", not embree (add --accel embree)");
   if (!a.embree_spheres.empty()) accel_options.set("embree", "spheres", a.embree_spheres);
   bool cost = false;
-  if (!a.aov.empty()) {
-    std::stringstream ss(a.aov);
-    std::string item;
-    while (std::getline(ss, item, ','))
-      if (item == "cost")
-        cost = true;
-      else
-        throw InputError("--aov: unknown AOV '" + item + "' (expected: cost)");
-  }
+  const std::vector<std::string> surface = surface_aov_names(a.aov, cost);
+  if (!surface.empty() && (a.spd_sampling || a.aa == "adaptive"))
+    throw InputError("--aov " + surface.front() +
+                     ": needs uniform sampling (not --aa adaptive or --spd-sampling)");
+  if (a.aov_png && surface.empty())
+    throw InputError("--aov-png: needs a surface AOV (--aov depth,normal,albedo,id,position)");
   if (!a.versus.empty()) {
     if (!cost) throw InputError("--versus: needs --aov cost");
     parse_accelerator_list(a.versus);
@@ -234,6 +328,13 @@ RenderJob prepare_render(const RenderArgs& a) {
   Scene scene = load_scene(a.scene, load_options);
   if (a.exposure != kUnsetExposure) scene.settings.exposure = a.exposure;
   if (!a.tonemap.empty()) scene.settings.tonemap = a.tonemap;
+  if (!a.environment.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(a.environment, ec))
+      throw InputError("--environment " + a.environment + ": cannot open file");
+    scene.textures.push_back(environment_texture(a.environment, "--environment"));
+    scene.settings.environment.texture = static_cast<int32_t>(scene.textures.size() - 1);
+  }
   for (const std::string& w : scene.warnings.messages)
     std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (a.width > 0) scene.image.width = a.width;
@@ -264,6 +365,7 @@ RenderJob prepare_render(const RenderArgs& a) {
   options.accel = a.accel;
   options.accel_options = accel_options;
   options.cost = cost;
+  options.surface_aovs = !surface.empty();
   if (a.spd_sampling || a.aa == "adaptive") {
     options.aa = RenderOptions::Aa::kAdaptive;
     options.adaptive = {static_cast<float>(a.aa_threshold), a.spd_sampling ? 0 : a.aa_depth};
@@ -285,9 +387,8 @@ int run_render(const RenderArgs& a) {
   const bool cost = options.cost;
   const double load_s = job.load_s;
 
-  if ((a.partial || a.resume) && cost)
-    throw InputError(
-        "--partial/--resume: not with --aov cost (the partial image keeps colour only)");
+  if ((a.partial || a.resume) && (cost || options.surface_aovs))
+    throw InputError("--partial/--resume: not with --aov (the partial image keeps colour only)");
   const std::string partial = partial_path(a.output);
   const std::string fingerprint = fingerprint_hex(render_fingerprint(scene, options));
   PartialImage resumed;
@@ -381,6 +482,12 @@ int run_render(const RenderArgs& a) {
       aovs.push_back({"cost_diff", &cost_diff});
     }
   }
+  bool dummy_cost = false;
+  const std::vector<std::string> surface = surface_aov_names(a.aov, dummy_cost);
+  std::deque<std::vector<float>> planes;  // a deque: the channels point into it
+  add_surface_aovs(result, surface, planes, aovs);
+  if (a.aov_png)
+    write_surface_previews(a.output, result, surface, scene.image.width, scene.image.height);
   write_image(a.output, result.film, meta, aovs);
   if (a.partial || a.resume) {
     std::error_code ec;

@@ -20,8 +20,9 @@ struct RenderArgs {
   std::string accel = default_accelerator();
   std::vector<std::string> accel_opts;  ///< NAME.KEY=VALUE
   std::string embree_spheres;           ///< native | user (shorthand for embree.spheres)
-  std::string aov;                      ///< comma-separated AOV names (today: cost)
-  std::string versus;                   ///< with --aov cost: the structure to subtract
+  std::string aov;       ///< comma-separated AOV names: cost, depth, normal, albedo, id, position
+  bool aov_png = false;  ///< PNG previews of the surface AOVs beside OUT
+  std::string versus;    ///< with --aov cost: the structure to subtract
   std::string stats_path;
   std::string camera;                                  ///< glTF: camera index or name
   int width = 0, height = 0, spp = 0, max_depth = -1;  ///< 0 / -1: keep the scene's
@@ -44,6 +45,7 @@ struct RenderArgs {
   double exposure = kUnsetExposure;  ///< stops; unset: the scene's render.exposure
   std::string tonemap;               ///< PNG display transform; empty: the scene's, else clamp
   std::string default_lights = "camera";  ///< camera | none
+  std::string environment;                ///< an equirectangular image seen by escaping rays
   std::string command_line;
 };
 

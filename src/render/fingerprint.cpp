@@ -180,6 +180,9 @@ uint64_t render_fingerprint(const Scene& scene, const RenderOptions& options) {
   h(s.transmissive_shadows);
   h(s.error_color);
   h(s.spd_ray_tree);
+  h(s.environment.texture);
+  h(s.environment.rotation_deg);
+  h(s.environment.intensity);
   h(scene.image.width);
   h(scene.image.height);
   h(scene.origin);

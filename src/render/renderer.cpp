@@ -115,6 +115,27 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
   std::vector<NonFinite> tile_nonfinite(static_cast<size_t>(tiles));
   if (kCount) result.cost.assign(static_cast<size_t>(w) * h, 0.f);
   result.covered.assign(static_cast<size_t>(w) * h, 1);
+  RenderResult::SurfaceAovs& aov = result.surface;
+  if (options.surface_aovs) {
+    const size_t n = static_cast<size_t>(w) * h;
+    aov.depth.assign(n, kInfinity);
+    aov.object.assign(n, -1.f);
+    aov.normal.assign(n, Vec3(0.f));
+    aov.position.assign(n, Vec3(0.f));
+    aov.albedo.assign(n, Color(0.f));
+  }
+  // One sample's first hit into its pixel's AOVs (summed; divided once the pixel is done).
+  auto add_sample = [&](uint64_t pixel, const FirstHit& f, int& hits) {
+    if (!f.hit) return;
+    ++hits;
+    if (f.distance < aov.depth[pixel]) {
+      aov.depth[pixel] = f.distance;
+      aov.object[pixel] = static_cast<float>(f.object);
+    }
+    aov.normal[pixel] += f.normal;
+    aov.albedo[pixel] += f.albedo;
+    aov.position[pixel] += Vec3(DVec3(f.position) + scene.origin);
+  };
   std::atomic<int> done{0};
   tbb::parallel_for(
       tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
@@ -145,10 +166,18 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
               const int n = std::min(run, x1 - xr);
               TraceContext ctx[kMaxPacket];
               Color sum[kMaxPacket];
+              FirstHit first[kMaxPacket];
+              int aov_hits[kMaxPacket] = {};
               for (int i = 0; i < n; ++i) {
                 ctx[i].shadow_cache = &shadow_cache;
+                if (options.surface_aovs) ctx[i].first_hit = &first[i];
                 sum[i] = Color(0.f);
               }
+              auto sampled = [&](int i) {
+                if (!options.surface_aovs) return;
+                add_sample(static_cast<uint64_t>(y) * w + xr + i, first[i], aov_hits[i]);
+                first[i] = FirstHit{};
+              };
               for (int s = 0; s < sampler.spp(); ++s) {
                 Ray rays[kMaxPacket];
                 for (int i = 0; i < n; ++i) {
@@ -157,7 +186,10 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
                   rays[i] = scene.camera.generate((xr + i + off.x) / w, (y + off.y) / h, aspect);
                 }
                 if (kCount || n == 1) {
-                  for (int i = 0; i < n; ++i) sum[i] += integrator.trace_camera(rays[i], ctx[i]);
+                  for (int i = 0; i < n; ++i) {
+                    sum[i] += integrator.trace_camera(rays[i], ctx[i]);
+                    sampled(i);
+                  }
                   continue;
                 }
                 Hit hits[kMaxPacket];
@@ -165,8 +197,10 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
                 const unsigned found =
                     intersector.intersect_packet(std::span(rays, static_cast<size_t>(n)),
                                                  std::span(hits, static_cast<size_t>(n)));
-                for (int i = 0; i < n; ++i)
+                for (int i = 0; i < n; ++i) {
                   sum[i] += integrator.shade_camera(rays[i], hits[i], found >> i & 1u, ctx[i]);
+                  sampled(i);
+                }
               }
               for (int i = 0; i < n; ++i) {
                 const int x = xr + i;
@@ -176,6 +210,13 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
                                     sum[i] * inv_spp, pixel, scene.settings.error_color));
                 counters += ctx[i].counters;
                 result.covered[pixel] = ctx[i].counters.camera_hits > 0;
+                if (options.surface_aovs && aov_hits[i] > 0) {
+                  const float inv = 1.f / static_cast<float>(aov_hits[i]);
+                  const float len = glm::length(aov.normal[pixel]);
+                  aov.normal[pixel] = len > 0.f ? aov.normal[pixel] / len : Vec3(0.f);
+                  aov.albedo[pixel] *= inv;
+                  aov.position[pixel] *= inv;
+                }
                 if (kCount) result.cost[pixel] = static_cast<float>(ctx[i].cost.cost()) * inv_spp;
               }
             }
@@ -287,6 +328,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   RenderResult result{.film = Film(w, h),
                       .cost = {},
                       .covered = {},
+                      .surface = {},
                       .counters = {},
                       .plan = make_plan(scene, options.accel, options.plan),
                       .aa = options.aa,
@@ -322,6 +364,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   result.build_s = seconds_since(t0);
   result.accel = intersector.stats();
 
+  if (options.surface_aovs && options.aa == RenderOptions::Aa::kAdaptive)
+    throw InputError("surface AOVs need uniform sampling (not --aa adaptive or --spd-sampling)");
   t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
     const bool adaptive = options.aa == RenderOptions::Aa::kAdaptive;

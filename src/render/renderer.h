@@ -25,6 +25,9 @@ struct RenderOptions {
   /// over all rays of its samples' trees, averaged over samples; adaptive: a
   /// quarter of each corner's plus all of the pixel's own samples'): the cost image.
   bool cost = false;
+  /// Also record the first surface each camera sample shades (uniform sampling
+  /// only): RenderResult::surface_aovs.
+  bool surface_aovs = false;
   int threads = 0;  ///< 0: all hardware threads
   uint64_t seed = 0;
   int tile_size = 16;
@@ -56,6 +59,14 @@ struct RenderResult {
   /// Per pixel, row-major: 1 where a camera ray hit something. Uniform sampling
   /// only (empty for adaptive); resumed pixels count as covered.
   std::vector<uint8_t> covered;
+  /// With options.surface_aovs, per pixel over the samples that hit something:
+  /// the nearest distance (+inf for none) and the object there (-1 for none),
+  /// and the mean shading normal, base colour and world position.
+  struct SurfaceAovs {
+    std::vector<float> depth, object;
+    std::vector<Vec3> normal, position;
+    std::vector<Color> albedo;
+  } surface;
   RayCounters counters;
   RenderPlan plan;
   RenderOptions::Aa aa = RenderOptions::Aa::kUniform;  ///< the sampling used

@@ -83,8 +83,8 @@ glm::vec4 WhittedIntegrator<kCount>::texture_at(int32_t index, const Ray& ray, c
 template <bool kCount>
 ShadingCoefficients WhittedIntegrator<kCount>::coefficients_at(const Material& m, const Ray& ray,
                                                                const Hit& hit, SurfaceInfo& s,
-                                                               float travelled,
-                                                               Color& emission) const {
+                                                               float travelled, Color& emission,
+                                                               Color* albedo) const {
   emission = m.emission;
   const Geometry& g = intersector_.geometry();
   const bool textured = textures_ != nullptr;
@@ -110,11 +110,14 @@ ShadingCoefficients WhittedIntegrator<kCount>::coefficients_at(const Material& m
   if (m.pbr) {
     const PbrParams& base = *m.pbr;
     if (!base_texture && !has_colors && base.metallic_roughness_texture < 0 &&
-        base.transmission_texture < 0)
+        base.transmission_texture < 0) {
+      if (albedo) *albedo = base.base_color;
       return ShadingCoefficients::of(m);
+    }
     PbrParams p = base;
     if (base_texture) p.base_color *= Color(texture_at(m.diffuse_texture, ray, hit, s, travelled));
     if (has_colors) p.base_color *= Color(g.vertex_color(hit));
+    if (albedo) *albedo = p.base_color;
     if (base.metallic_roughness_texture >= 0 && textured) {
       const glm::vec4 mr = texture_at(base.metallic_roughness_texture, ray, hit, s, travelled);
       p.roughness *= mr.g;
@@ -135,6 +138,7 @@ ShadingCoefficients WhittedIntegrator<kCount>::coefficients_at(const Material& m
     c.diffuse *= vc;
     c.ambient *= vc;
   }
+  if (albedo) *albedo = c.diffuse;
   return c;
 }
 
@@ -153,8 +157,16 @@ float WhittedIntegrator<kCount>::coverage_at(const Material& m, const Ray& ray, 
 }
 
 template <bool kCount>
-Color WhittedIntegrator<kCount>::miss(const Ray&) const {
-  return scene_.settings.background;
+Color WhittedIntegrator<kCount>::miss(const Ray& ray) const {
+  const RenderSettings::Environment& env = scene_.settings.environment;
+  if (env.texture < 0 || !textures_) return scene_.settings.background;
+  const Vec3 d = glm::normalize(ray.dir);
+  const float u = 0.5f + std::atan2(d.x, -d.z) / (2.f * kPi) + env.rotation_deg / 360.f;
+  const float v = std::acos(std::clamp(d.y, -1.f, 1.f)) / kPi;
+  // One sample's cone across the image's width of 2 pi radians (orthographic: the finest level).
+  const float width = cone_angle_ / (2.f * kPi);
+  return env.intensity * Color(textures_->lookup_rgba(static_cast<uint32_t>(env.texture),
+                                                      Vec2(u, v), width, DVec3(0.0)));
 }
 
 template <bool kCount>
@@ -316,8 +328,11 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
                                        TraceContext& ctx) const {
   SurfaceInfo s = intersector_.geometry().surface(ray, hit);
   const Material& mat = scene_.materials[s.material];
-  Color emission;
-  const ShadingCoefficients m = coefficients_at(mat, ray, hit, s, travelled, emission);
+  Color emission, albedo;
+  FirstHit* first = depth == 1 && ctx.first_hit && !ctx.first_hit->hit ? ctx.first_hit : nullptr;
+  const ShadingCoefficients m =
+      coefficients_at(mat, ray, hit, s, travelled, emission, first ? &albedo : nullptr);
+  if (first) *first = {true, hit.t * glm::length(ray.dir), s.n_shading, albedo, s.object, s.p};
   const Color kd = m.diffuse, ka = m.ambient;
   const Vec3 wo = -glm::normalize(ray.dir);
   const bool entering = glm::dot(ray.dir, s.n_outward) < 0.f;

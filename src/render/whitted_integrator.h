@@ -19,11 +19,23 @@ namespace whitted {
 
 /// What one pixel's rays accumulate: rays by kind, and (when counting) the
 /// traversal cost of every ray of the pixel's tree.
+/// What the first surface a camera ray shades looks like, for the surface AOVs.
+struct FirstHit {
+  bool hit = false;
+  float distance = 0.f;  ///< along the ray, in world units
+  Vec3 normal{0.f};      ///< shading normal (after any normal map), outward
+  Color albedo{0.f};     ///< base colour: glTF baseColor, else the diffuse colour
+  uint32_t object = 0;
+  Vec3 position{0.f};  ///< relative to the scene's floating origin
+};
+
 struct TraceContext {
   RayCounters counters;
   TraversalStats cost;
   /// Per worker and tile (or row), shared by the tile's pixels: null for none.
   struct ShadowCache* shadow_cache = nullptr;
+  /// Filled by the first surface a camera ray shades; null when no AOV asks.
+  FirstHit* first_hit = nullptr;
 };
 
 /// POV-Ray's shadow cache: per light, the primitive that last occluded a shadow
@@ -77,7 +89,8 @@ class WhittedIntegrator {
   /// The material's coefficients at a hit, with its textures and vertex colours
   /// applied; may bend s.n_shading by a normal map; sets `emission`.
   ShadingCoefficients coefficients_at(const Material& m, const Ray& ray, const Hit& hit,
-                                      SurfaceInfo& s, float travelled, Color& emission) const;
+                                      SurfaceInfo& s, float travelled, Color& emission,
+                                      Color* albedo = nullptr) const;
   /// Coverage (alpha) of a cut-out or blended material at a hit, in [0, 1].
   float coverage_at(const Material& m, const Ray& ray, const Hit& hit, const SurfaceInfo& s,
                     float travelled) const;

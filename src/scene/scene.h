@@ -33,6 +33,15 @@ struct RenderSettings {
   std::string tonemap;
   /// The file brought no lights and the default ones were added (scene/builder.h).
   bool default_lights = false;
+  /// An equirectangular image around the scene, seen by every ray that leaves
+  /// it (camera, reflection, refraction); it lights no diffuse surface (not
+  /// Whitted). The image's centre column lies along -z, its top row along +y;
+  /// rotation_deg turns it about +y.
+  struct Environment {
+    int32_t texture = -1;  ///< index into Scene::textures, or -1: the background colour
+    float rotation_deg = 0.f;
+    float intensity = 1.f;
+  } environment;
 };
 
 struct ImageSize {

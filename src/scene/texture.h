@@ -57,4 +57,16 @@ struct Texture {
   CheckerSpace checker_space = CheckerSpace::kWorld;
 };
 
+/// An equirectangular environment image (RenderSettings::Environment): u wraps
+/// around, v runs from the top row (+y) to the bottom and clamps there.
+inline Texture environment_texture(std::string file, std::string referenced_by) {
+  Texture t;
+  t.file = std::move(file);
+  t.referenced_by = std::move(referenced_by);
+  t.wrap_s = TextureWrap::kRepeat;
+  t.wrap_t = TextureWrap::kClamp;
+  t.flip_v = false;
+  return t;
+}
+
 }  // namespace whitted

@@ -109,7 +109,7 @@ class JsonSceneLoader {
   void render(const Json& j, const Ptr& p) {
     r_.expect_object(j, p,
                      {"max_depth", "min_contribution", "spp", "background", "ambient",
-                      "transmissive_shadows", "error_color"});
+                      "transmissive_shadows", "error_color", "exposure", "tonemap", "environment"});
     RenderSettings& s = b_.scene().settings;
     if (const Json* v = JsonReader::find(j, "max_depth"))
       s.max_depth = static_cast<int>(r_.integer(*v, p + "/max_depth", 0, b_.limits().depth));
@@ -124,6 +124,40 @@ class JsonSceneLoader {
       s.transmissive_shadows = r_.boolean(*v, p + "/transmissive_shadows");
     if (const Json* v = JsonReader::find(j, "error_color"))
       s.error_color = r_.color(*v, p + "/error_color");
+    if (const Json* v = JsonReader::find(j, "exposure")) {
+      s.exposure = r_.number(*v, p + "/exposure");
+      if (!(std::abs(s.exposure) <= 64)) r_.fail(p + "/exposure", "expected stops in [-64, 64]");
+    }
+    if (const Json* v = JsonReader::find(j, "tonemap")) {
+      s.tonemap = r_.string(*v, p + "/tonemap");
+      static const char* const kNames[] = {"clamp", "reinhard", "aces", "agx", "pbr-neutral"};
+      if (std::find(std::begin(kNames), std::end(kNames), s.tonemap) == std::end(kNames))
+        r_.fail(p + "/tonemap",
+                "expected 'clamp', 'reinhard', 'aces', 'agx' or 'pbr-neutral', got '" + s.tonemap +
+                    "'");
+    }
+    if (const Json* v = JsonReader::find(j, "environment")) environment(*v, p + "/environment");
+  }
+
+  /// "sky.exr", or {"file", "rotation_deg", "intensity"}.
+  void environment(const Json& j, const Ptr& p) {
+    RenderSettings::Environment& env = b_.scene().settings.environment;
+    const Json* file = &j;
+    if (j.is_object()) {
+      r_.expect_object(j, p, {"file", "rotation_deg", "intensity"});
+      file = JsonReader::find(j, "file");
+      if (!file) r_.fail(p, "missing required key 'file'");
+      if (const Json* v = JsonReader::find(j, "rotation_deg"))
+        env.rotation_deg = static_cast<float>(r_.number(*v, p + "/rotation_deg"));
+      if (const Json* v = JsonReader::find(j, "intensity"))
+        env.intensity = static_cast<float>(r_.non_negative(*v, p + "/intensity"));
+    }
+    const Ptr fp = j.is_object() ? p + "/file" : p;
+    const std::string name = resolve_relative(path_, r_.string(*file, fp));
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(name, ec))
+      r_.fail(fp, "environment image '" + name + "' does not exist");
+    env.texture = static_cast<int32_t>(b_.add_texture(environment_texture(name, path_ + " " + p)));
   }
 
   // ---- materials and lights -----------------------------------------------
@@ -132,9 +166,10 @@ class JsonSceneLoader {
     for (auto it = j.begin(); it != j.end(); ++it) {
       const Ptr mp = JsonReader::child(p, it.key());
       const Json& m = it.value();
-      r_.expect_object(m, mp,
-                       {"ambient", "diffuse", "specular", "shininess", "reflective", "transmissive",
-                        "ior", "fresnel", "specular_model", "diffuse_texture", "diffuse_checker"});
+      r_.expect_object(
+          m, mp,
+          {"ambient", "diffuse", "specular", "shininess", "reflective", "transmissive", "ior",
+           "fresnel", "specular_model", "diffuse_texture", "diffuse_checker", "emission"});
       Material mat = default_material();
       mat.name = it.key();
       if (const Json* v = JsonReader::find(m, "diffuse"))
@@ -154,6 +189,8 @@ class JsonSceneLoader {
         mat.ior = static_cast<float>(r_.positive(*v, mp + "/ior"));
       if (const Json* v = JsonReader::find(m, "fresnel"))
         mat.fresnel = r_.boolean(*v, mp + "/fresnel");
+      if (const Json* v = JsonReader::find(m, "emission"))
+        mat.emission = r_.color(*v, mp + "/emission");
       if (const Json* v = JsonReader::find(m, "specular_model")) {
         std::string s = r_.string(*v, mp + "/specular_model");
         if (s == "phong")
