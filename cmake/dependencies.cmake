@@ -14,3 +14,6 @@ find_package(Threads REQUIRED)
 get_target_property(_whitted_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 list(FILTER _whitted_oiio_inc EXCLUDE REGEX "opencv4")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_whitted_oiio_inc}")
+# Compressed glTF meshes: KHR_draco_mesh_compression and EXT_meshopt_compression.
+find_package(draco CONFIG REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)

@@ -71,6 +71,7 @@ add_library(whitted_core STATIC
   image/tonemap.cpp
   scene/scene.cpp
   scene/shapes.cpp
+  scene/io/gltf_compression.cpp
   scene/io/gltf_loader.cpp
   scene/io/json_loader.cpp
   scene/io/json_reader.cpp
@@ -84,6 +85,7 @@ target_include_directories(whitted_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(whitted_core
   PUBLIC glm::glm TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11 whitted_fp whitted_sanitizers
   PRIVATE whitted_warnings OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF embree
+          draco::draco meshoptimizer::meshoptimizer
           Threads::Threads)
 
 add_executable(whitted app/main.cpp)

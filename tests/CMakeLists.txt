@@ -51,7 +51,8 @@ add_executable(whitted_tests
 # src/CMakeLists.txt, neither may fuse a multiply-add.
 set_source_files_properties(accel/tri4_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(whitted_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(whitted_tests PRIVATE whitted_core whitted_warnings GTest::gtest_main)
+target_link_libraries(whitted_tests PRIVATE whitted_core whitted_warnings GTest::gtest_main
+                                            meshoptimizer::meshoptimizer)
 target_compile_definitions(whitted_tests PRIVATE
   WHITTED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WHITTED_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -144,8 +144,17 @@ TEST(Texture, ObjMapKdWithTextureCoordinates) {
     EXPECT_NEAR(s.geometry.vertex_uvs[i].y, p.y, 1e-6) << i;
   }
   EXPECT_GE(s.materials[s.geometry.tri_material[0]].diffuse_texture, 0);
+  // A missing image is a warning, and the material shows the placeholder magenta.
   dir.write("q.mtl", "newmtl t\nKd 1 1 1\nmap_Kd gone.png\n");
-  EXPECT_THROW(load_scene(obj), InputError);
+  const Scene missing = load_scene(obj);
+  const Material& m = missing.materials[missing.geometry.tri_material[0]];
+  EXPECT_EQ(m.diffuse_texture, -1);
+  EXPECT_EQ(m.diffuse, Color(1.f, 0.f, 1.f));
+  ASSERT_FALSE(missing.warnings.messages.empty());
+  bool named = false;
+  for (const std::string& w : missing.warnings.messages)
+    named = named || w.find("gone.png") != std::string::npos;
+  EXPECT_TRUE(named);
 }
 
 }  // namespace

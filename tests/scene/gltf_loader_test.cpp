@@ -6,6 +6,7 @@
 #include "test_util.h"
 
 #include <gtest/gtest.h>
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
 #include <cstring>
@@ -296,7 +297,7 @@ TEST(GltfLoader, MaterialsAndUnsupportedExtensions) {
     sheen += w.find("KHR_materials_sheen") != std::string::npos;
   EXPECT_EQ(sheen, 1);
   // A required extension we cannot honour is an error, not a wrong picture.
-  d["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  d["extensionsRequired"] = {"KHR_materials_pbrSpecularGlossiness"};
   EXPECT_THROW(load_doc(dir, d), InputError);
 }
 
@@ -665,14 +666,110 @@ TEST(GltfPbr, QuantizedAvocadoHasThePlainFilesTriangles) {
   const float size = glm::length(a.hi - a.lo);
   EXPECT_LT(glm::length(a.lo - b.lo), 1e-3f * size);
   EXPECT_LT(glm::length(a.hi - b.hi), 1e-3f * size);
-  // Draco is not decoded yet: a required extension, refused with its name.
+}
+
+/// quad_document() with every bufferView compressed by meshoptimizer, as gltfpack
+/// writes it: the encoded streams in buffer 0, a fallback buffer 1 without data.
+json meshopt_quad_document(bool corrupt) {
+  const std::vector<float> pos = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  const std::vector<float> nrm = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+  const std::vector<float> uv = {0, 1, 1, 1, 1, 0, 0, 0};
+  const std::vector<unsigned int> idx = {0, 1, 2, 0, 2, 3};
+  std::string enc;
+  json views = json::array();
+  size_t raw_offset = 0;
+  auto vertices = [&](const std::vector<float>& v, size_t stride) {
+    const size_t n = v.size() * 4 / stride;
+    std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(n, stride));
+    out.resize(meshopt_encodeVertexBuffer(out.data(), out.size(), v.data(), n, stride));
+    views.push_back({{"buffer", 1},
+                     {"byteOffset", raw_offset},
+                     {"byteLength", n * stride},
+                     {"extensions",
+                      {{"EXT_meshopt_compression",
+                        {{"buffer", 0},
+                         {"byteOffset", enc.size()},
+                         {"byteLength", out.size()},
+                         {"byteStride", stride},
+                         {"count", n},
+                         {"mode", "ATTRIBUTES"}}}}}});
+    raw_offset += n * stride;
+    enc.append(out.begin(), out.end());
+    while (enc.size() % 4) enc += '\0';
+  };
+  vertices(pos, 12);
+  vertices(nrm, 12);
+  vertices(uv, 8);
+  std::vector<unsigned char> out(meshopt_encodeIndexBufferBound(idx.size(), 4));
+  out.resize(meshopt_encodeIndexBuffer(out.data(), out.size(), idx.data(), idx.size()));
+  if (corrupt) out.resize(out.size() / 2);
+  views.push_back({{"buffer", 1},
+                   {"byteOffset", raw_offset},
+                   {"byteLength", 12},
+                   {"extensions",
+                    {{"EXT_meshopt_compression",
+                      {{"buffer", 0},
+                       {"byteOffset", enc.size()},
+                       {"byteLength", out.size()},
+                       {"byteStride", 2},
+                       {"count", 6},
+                       {"mode", "TRIANGLES"}}}}}});
+  enc.append(out.begin(), out.end());
+  json d = quad_document();
+  d["buffers"] = json::array(
+      {{{"byteLength", enc.size()}, {"uri", "data:application/octet-stream;base64," + base64(enc)}},
+       {{"byteLength", raw_offset + 12},
+        {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}}});
+  d["bufferViews"] = views;
+  d["extensionsUsed"] = {"EXT_meshopt_compression"};
+  d["extensionsRequired"] = {"EXT_meshopt_compression"};
+  return d;
+}
+
+TEST(GltfCompression, MeshoptFileLoadsAsThePlainOne) {
+  test::TempDir dir;
+  const Scene plain = load_doc(dir, quad_document());
+  const Scene packed = load_scene(dir.write("m.gltf", meshopt_quad_document(false).dump()));
+  EXPECT_EQ(packed.geometry.tri_indices, plain.geometry.tri_indices);
+  EXPECT_EQ(packed.geometry.positions, plain.geometry.positions);
+  EXPECT_EQ(packed.geometry.vertex_normals, plain.geometry.vertex_normals);
+  EXPECT_EQ(packed.geometry.vertex_uvs, plain.geometry.vertex_uvs);
   try {
-    load_scene((root / "glTF-Draco" / "Avocado.gltf").string());
-    ADD_FAILURE() << "the Draco file loaded";
+    load_scene(dir.write("c.gltf", meshopt_quad_document(true).dump()));
+    ADD_FAILURE() << "a truncated meshopt stream loaded";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("/bufferViews/3/extensions/EXT_meshopt_compression"),
+              std::string::npos)
         << e.what();
   }
+}
+
+TEST(GltfCompression, DracoAvocadoHasThePlainFilesTriangles) {
+  const fs::path root = fs::path(WHITTED_SHARED_DIR) / "scenes" / "gltf-samples" / "Avocado";
+  if (!fs::exists(root)) GTEST_SKIP() << "../shared/scenes/gltf-samples not present";
+  const Scene plain = load_scene((root / "glTF" / "Avocado.gltf").string());
+  const Scene draco = load_scene((root / "glTF-Draco" / "Avocado.gltf").string());
+  ASSERT_EQ(draco.geometry.triangle_count(), plain.geometry.triangle_count());
+  // Draco may reorder vertices: compare the shape (bounds, area) and what reaches the pixels.
+  auto stats = [](const Scene& s, Aabb& box) {
+    double area = 0;
+    for (const glm::uvec3& t : s.geometry.tri_indices) {
+      const DVec3 a = DVec3(s.geometry.positions[t.x]) + s.origin,
+                  b = DVec3(s.geometry.positions[t.y]) + s.origin,
+                  c = DVec3(s.geometry.positions[t.z]) + s.origin;
+      area += 0.5 * glm::length(glm::cross(b - a, c - a));
+      for (const DVec3& p : {a, b, c}) box.extend(Vec3(p));
+    }
+    return area;
+  };
+  Aabb pb, db;
+  const double pa = stats(plain, pb), da = stats(draco, db);
+  EXPECT_NEAR(da, pa, 1e-3 * pa);  // Draco quantizes positions (here to 14 bits)
+  const float size = glm::length(pb.hi - pb.lo);
+  EXPECT_LT(glm::length(pb.lo - db.lo), 1e-3f * size);
+  EXPECT_LT(glm::length(pb.hi - db.hi), 1e-3f * size);
+  EXPECT_EQ(draco.geometry.vertex_uvs.size(), draco.geometry.positions.size());
+  EXPECT_EQ(draco.textures.size(), plain.textures.size());
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "scene/io/gltf_loader.h"
 
+#include "scene/io/gltf_compression.h"
 #include "scene/io/load.h"
 #include "scene/limits.h"
 
@@ -33,9 +34,11 @@ using Ptr = std::string;
 /// Extensions whose meaning we map; any other in extensionsUsed gets a warning,
 /// in extensionsRequired an error (the spec forbids rendering without them).
 const std::set<std::string> kSupportedExtensions = {
-    "KHR_lights_punctual",  "KHR_materials_transmission", "KHR_materials_ior",
-    "KHR_materials_volume", "KHR_texture_transform",      "KHR_materials_emissive_strength",
-    "KHR_mesh_quantization"};
+    "KHR_lights_punctual",   "KHR_materials_transmission",
+    "KHR_materials_ior",     "KHR_materials_volume",
+    "KHR_texture_transform", "KHR_materials_emissive_strength",
+    "KHR_mesh_quantization", kDracoExtension,
+    kMeshoptExtension};
 
 /// Keeps encoded image bytes as they are: OpenImageIO decodes them later, and
 /// only for images a material actually uses.
@@ -45,27 +48,6 @@ bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::stri
   image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
-}
-
-/// A URI's %XX escapes decoded (glTF URIs are RFC 3986 references: "Box%20With%20Spaces.png").
-std::string percent_decoded(const std::string& uri) {
-  std::string out;
-  out.reserve(uri.size());
-  auto hex = [](char c) {
-    return c >= '0' && c <= '9'   ? c - '0'
-           : c >= 'a' && c <= 'f' ? c - 'a' + 10
-           : c >= 'A' && c <= 'F' ? c - 'A' + 10
-                                  : -1;
-  };
-  for (size_t i = 0; i < uri.size(); ++i) {
-    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
-      out += static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2]));
-      i += 2;
-    } else {
-      out += uri[i];
-    }
-  }
-  return out;
 }
 
 double number_or(const tinygltf::Value& obj, const char* key, double fallback) {
@@ -90,9 +72,18 @@ class GltfLoader {
     const std::string text = binary ? std::string() : read_file(path_);
     if (!binary && text.find_first_not_of(" \t\r\n") == std::string::npos)
       throw InputError(path_ + ": empty file (expected a glTF JSON document)");
-    check_required_extensions(binary ? glb_json_chunk() : text);
-    const bool ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
-                           : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
+    std::string bin;
+    const std::string json_text = binary ? glb_chunks(bin) : text;
+    check_required_extensions(json_text);
+    const std::optional<std::string> decoded =
+        decompress_gltf(path_, json_text, bin, b_.limits().accessor_numbers);
+    const std::string base_dir = std::filesystem::path(path_).parent_path().string();
+    const bool ok =
+        decoded ? loader.LoadBinaryFromMemory(
+                      &model_, &err, &warn, reinterpret_cast<const unsigned char*>(decoded->data()),
+                      static_cast<unsigned int>(decoded->size()), base_dir)
+        : binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
+                 : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
     if (!ok) {
       trim(err);
       throw InputError(path_ + ": invalid glTF: " + (err.empty() ? "parse failed" : err));
@@ -162,9 +153,9 @@ class GltfLoader {
   };
   std::vector<CameraNode> cameras_;  ///< depth-first order
 
-  /// The JSON chunk of a GLB file, or "" when the header is not one (tinygltf
-  /// then reports what is wrong).
-  std::string glb_json_chunk() const {
+  /// The JSON chunk of a GLB file (and its BIN chunk into `bin`), or "" when the
+  /// header is not one (tinygltf then reports what is wrong).
+  std::string glb_chunks(std::string& bin) const {
     std::ifstream in(path_, std::ios::binary);
     unsigned char head[20];
     if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return {};
@@ -178,6 +169,15 @@ class GltfLoader {
     if (length > std::filesystem::file_size(path_, ec)) return {};
     std::string json(length, '\0');
     if (!in.read(json.data(), length)) return {};
+    unsigned char chunk[8];
+    if (in.read(reinterpret_cast<char*>(chunk), 8) && std::memcmp(chunk + 4, "BIN", 4) == 0) {
+      const uint32_t n = uint32_t(chunk[0]) | uint32_t(chunk[1]) << 8 | uint32_t(chunk[2]) << 16 |
+                         uint32_t(chunk[3]) << 24;
+      if (n <= std::filesystem::file_size(path_, ec)) {
+        bin.resize(n);
+        if (!in.read(bin.data(), n)) bin.clear();
+      }
+    }
     return json;
   }
 

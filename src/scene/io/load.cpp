@@ -41,6 +41,26 @@ std::string resolve_relative(const std::string& from, const std::string& name) {
   return (std::filesystem::path(from).parent_path() / p).lexically_normal().string();
 }
 
+std::string percent_decoded(const std::string& uri) {
+  std::string out;
+  out.reserve(uri.size());
+  auto hex = [](char c) {
+    return c >= '0' && c <= '9'   ? c - '0'
+           : c >= 'a' && c <= 'f' ? c - 'a' + 10
+           : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                  : -1;
+  };
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      out += static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2]));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
 Scene load_scene(const std::string& path, const LoadOptions& options) {
   const std::string ext = file_extension(path);
   std::error_code ec;

@@ -27,6 +27,10 @@ std::string read_file(const std::string& path);
 /// Lower-case extension with the dot (".json").
 std::string file_extension(const std::string& path);
 
+/// A URI's %XX escapes decoded (glTF URIs are RFC 3986 references:
+/// "Box%20With%20Spaces.png" names "Box With Spaces.png").
+std::string percent_decoded(const std::string& uri);
+
 /// `name` relative to the folder of the file `from` that names it.
 std::string resolve_relative(const std::string& from, const std::string& name);
 

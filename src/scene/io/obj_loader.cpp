@@ -179,8 +179,9 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
       throw InputError(path + ": invalid OBJ: " + (error.empty() ? "parse failed" : error));
     }
     for (const std::string& f : mtl.missing)
-      builder.scene().warnings.add(path + ": mtllib '" + f +
-                                   "' not found; its materials are the default grey");
+      builder.scene().warnings.add(
+          path + ": mtllib '" + f +
+          "' not found or not a regular file; its materials are the default grey");
     if (!mtl.missing.empty()) {
       // tinyobjloader's own lines about the same files say it again, less clearly.
       std::string kept, line;
