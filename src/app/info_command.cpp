@@ -39,9 +39,33 @@ std::string material_role(const Material& m) {
   std::string r = m.is_transmissive() ? (m.thin_walled ? "thin transmissive" : "refractive")
                   : m.is_reflective() ? "reflective"
                                       : "diffuse";
-  if (m.diffuse_texture >= 0) r += ", textured";
+  if (m.pbr) r += m.pbr->metallic >= 1.f ? " (glTF metal)" : " (glTF)";
   if (max_component(m.absorption) > 0.f) r += ", absorbing";
   return r;
+}
+
+/// Every per-hit input a material reads: textures, emission, coverage, sidedness.
+std::vector<std::string> material_uses(const Material& m) {
+  std::vector<std::string> u;
+  if (m.diffuse_texture >= 0) u.push_back(m.pbr ? "base colour texture" : "diffuse texture");
+  if (m.pbr && m.pbr->metallic_roughness_texture >= 0) u.push_back("metallic-roughness texture");
+  if (m.pbr && m.pbr->transmission_texture >= 0) u.push_back("transmission texture");
+  if (m.is_emissive()) u.push_back(m.emission_texture >= 0 ? "emission texture" : "emission");
+  if (m.normal_texture >= 0) u.push_back("normal map");
+  if (m.alpha_mode == AlphaMode::kMask) {
+    char cut[48];
+    std::snprintf(cut, sizeof cut, "cut-out (alpha < %g)", double(m.alpha_cutoff));
+    u.push_back(cut);
+  }
+  if (m.alpha_mode == AlphaMode::kBlend) u.push_back("blended coverage");
+  if (!m.double_sided) u.push_back("one-sided");
+  return u;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
 }
 
 }  // namespace
@@ -87,10 +111,30 @@ int run_info(const InfoArgs& a) {
   j["materials"] = nlohmann::json::array();
   for (size_t i = 0; i < s.materials.size(); ++i) {
     const Material& m = s.materials[i];
-    if (i < 16) std::printf("    %zu %s: %s\n", i, m.name.c_str(), material_role(m).c_str());
-    j["materials"].push_back({{"name", m.name}, {"role", material_role(m)}});
+    const std::vector<std::string> uses = material_uses(m);
+    if (i < 64)
+      std::printf("    %zu %s: %s%s%s\n", i, m.name.c_str(), material_role(m).c_str(),
+                  uses.empty() ? "" : "; uses ", joined(uses).c_str());
+    j["materials"].push_back({{"name", m.name}, {"role", material_role(m)}, {"uses", uses}});
   }
-  if (s.materials.size() > 16) std::printf("    ... %zu more\n", s.materials.size() - 16);
+  if (s.materials.size() > 64) std::printf("    ... %zu more\n", s.materials.size() - 64);
+  if (!g.vertex_colors.empty()) std::printf("  vertex colours: yes (tint the base colour)\n");
+  j["vertex_colors"] = !g.vertex_colors.empty();
+  const SceneCatalogue& cat = s.catalogue;
+  if (!cat.scenes.empty()) {
+    std::printf("  scenes: %zu\n", cat.scenes.size());
+    for (size_t i = 0; i < cat.scenes.size(); ++i)
+      std::printf("    %zu %s%s\n", i, cat.scenes[i].empty() ? "(unnamed)" : cat.scenes[i].c_str(),
+                  int(i) == cat.scene ? " (loaded)" : "");
+  }
+  if (!cat.cameras.empty()) {
+    std::printf("  cameras: %zu (choose with --camera INDEX or NAME)\n", cat.cameras.size());
+    for (size_t i = 0; i < cat.cameras.size(); ++i)
+      std::printf("    %zu %s%s\n", i, cat.cameras[i].c_str(),
+                  int(i) == cat.camera ? " (used)" : "");
+  }
+  j["file_scenes"] = cat.scenes;
+  j["file_cameras"] = cat.cameras;
   j["textures"] = nlohmann::json::array();
   if (!s.textures.empty()) std::printf("  textures: %zu\n", s.textures.size());
   for (const Texture& t : s.textures) {

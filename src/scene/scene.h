@@ -49,6 +49,15 @@ struct ImageSize {
   int height = 480;
 };
 
+/// What a file offers beyond what was loaded (glTF: its scenes and cameras),
+/// for `whitted info`.
+struct SceneCatalogue {
+  std::vector<std::string> scenes;   ///< "name" per glTF scene ("" unnamed)
+  int scene = -1;                    ///< the one loaded
+  std::vector<std::string> cameras;  ///< "node name / camera name (type)", depth-first order
+  int camera = -1;                   ///< the one chosen, -1: default framing
+};
+
 struct Scene {
   std::string path;
   Geometry geometry;
@@ -62,6 +71,7 @@ struct Scene {
       0.0};  ///< world position of the floating origin (float coordinates are relative to it)
   uint32_t object_count = 0;
   Warnings warnings;
+  SceneCatalogue catalogue;
 };
 
 /// The grey diffuse material every object gets without a `material`.

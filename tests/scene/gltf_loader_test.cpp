@@ -9,6 +9,7 @@
 #include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -770,6 +771,34 @@ TEST(GltfCompression, DracoAvocadoHasThePlainFilesTriangles) {
   EXPECT_LT(glm::length(pb.hi - db.hi), 1e-3f * size);
   EXPECT_EQ(draco.geometry.vertex_uvs.size(), draco.geometry.positions.size());
   EXPECT_EQ(draco.textures.size(), plain.textures.size());
+}
+
+TEST(GltfInfo, ListsScenesCamerasAndWhatEachMaterialUses) {
+  test::TempDir dir;
+  json d = lit_quad_document(0);
+  d["cameras"].push_back({{"type", "perspective"},
+                          {"name", "wide"},
+                          {"perspective", {{"yfov", 1.0}, {"znear", 0.1}}}});
+  d["nodes"].push_back({{"camera", 1}, {"name", "second"}, {"translation", {0.5, 0.5, 3}}});
+  d["scenes"][0]["nodes"].push_back(3);
+  d["scenes"][0]["name"] = "main";
+  d["scenes"].push_back({{"name", "empty"}, {"nodes", json::array()}});
+  d["materials"] = json::array({{{"alphaMode", "MASK"},
+                                 {"emissiveFactor", {1, 0, 0}},
+                                 {"pbrMetallicRoughness", {{"metallicFactor", 0}}}}});
+  const std::string file = dir.write("i.gltf", d.dump());
+  const std::string out = dir.file("info.json");
+  ASSERT_EQ(test::run_whitted({"info", file, "--camera", "second", "--json", out}).exit_code, 0);
+  const json info = json::parse(read_file(out));
+  ASSERT_EQ(info["file_scenes"].size(), 2u);
+  EXPECT_EQ(info["file_scenes"][1], "empty");
+  ASSERT_EQ(info["file_cameras"].size(), 2u);
+  EXPECT_EQ(info["file_cameras"][1], "second / wide (perspective)");
+  const json uses = info["materials"][1]["uses"];
+  EXPECT_NE(std::find(uses.begin(), uses.end(), "emission"), uses.end()) << uses.dump();
+  EXPECT_NE(std::find(uses.begin(), uses.end(), "cut-out (alpha < 0.5)"), uses.end())
+      << uses.dump();
+  EXPECT_NE(std::find(uses.begin(), uses.end(), "one-sided"), uses.end()) << uses.dump();
 }
 
 }  // namespace

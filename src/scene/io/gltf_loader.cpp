@@ -110,6 +110,11 @@ class GltfLoader {
       if (s >= static_cast<int>(model_.scenes.size()))
         fail("/scene", "scene " + std::to_string(s) + " does not exist");
       roots = model_.scenes[static_cast<size_t>(s)].nodes;
+      if (options_.top_level) {
+        for (const tinygltf::Scene& sc : model_.scenes)
+          b_.scene().catalogue.scenes.push_back(sc.name);
+        b_.scene().catalogue.scene = s;
+      }
       root_ptr_ = "/scenes/" + std::to_string(s) + "/nodes";
     } else {
       // No scenes: every node that is nobody's child is a root.
@@ -853,6 +858,14 @@ class GltfLoader {
         throw InputError(path_ + ": --camera " + want + ": no such camera (the file has " +
                          std::to_string(cameras_.size()) + ", numbered from 0, or give a name)");
     }
+    for (const CameraNode& c : cameras_) {
+      const tinygltf::Camera& cam = model_.cameras[static_cast<size_t>(c.camera)];
+      std::string label = model_.nodes[static_cast<size_t>(c.node)].name;
+      if (!cam.name.empty()) label += (label.empty() ? "" : " / ") + cam.name;
+      b_.scene().catalogue.cameras.push_back((label.empty() ? "(unnamed)" : label) + " (" +
+                                             cam.type + ")");
+    }
+    b_.scene().catalogue.camera = static_cast<int>(chosen);
     const CameraNode& cn = cameras_[chosen];
     const tinygltf::Camera& c = model_.cameras[static_cast<size_t>(cn.camera)];
     const Ptr p = "/cameras/" + std::to_string(cn.camera);
