@@ -37,6 +37,7 @@ add_executable(whitted_tests
   render/sampler_test.cpp
   render/spd_sampling_test.cpp
   render/texture_test.cpp
+  scene/builder_test.cpp
   scene/gltf_loader_test.cpp
   scene/json_loader_test.cpp
   scene/limits_test.cpp

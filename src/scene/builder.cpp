@@ -2,6 +2,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
+
 namespace whitted {
 
 namespace {
@@ -72,16 +74,60 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
   append_padded(uvs1_, extras.uvs1, base, positions.size(), Vec2(0.f));
   append_padded(colors_, extras.colors, base, positions.size(), glm::vec4(1.f));
   append_padded(tangents_, extras.tangents, base, positions.size(), glm::vec4(0.f));
+  DVec3 mesh_lo(INFINITY), mesh_hi(-INFINITY);
   for (size_t i = 0; i < indices.size(); ++i) {
     const glm::uvec3 t = indices[i];
     g.tri_indices.push_back(t + glm::uvec3(base));
     g.tri_material.push_back(materials.size() == 1 ? materials[0] : materials[i]);
     g.tri_object.push_back(object);
     for (int k = 0; k < 3; ++k) {
-      lo_ = glm::min(lo_, positions[t[k]]);
-      hi_ = glm::max(hi_, positions[t[k]]);
+      mesh_lo = glm::min(mesh_lo, positions[t[k]]);
+      mesh_hi = glm::max(mesh_hi, positions[t[k]]);
     }
   }
+  if (!indices.empty()) {
+    lo_ = glm::min(lo_, mesh_lo);
+    hi_ = glm::max(hi_, mesh_hi);
+    extend_object(object, mesh_lo, mesh_hi);
+  }
+}
+
+void SceneBuilder::extend_object(uint32_t object, DVec3 lo, DVec3 hi) {
+  if (object >= object_boxes_.size()) object_boxes_.resize(object + 1);
+  Box& b = object_boxes_[object];
+  b.lo = glm::min(b.lo, lo);
+  b.hi = glm::max(b.hi, hi);
+}
+
+void SceneBuilder::framing_bounds(DVec3& lo, DVec3& hi) const {
+  auto extent = [](const Box& b) { return b.hi - b.lo; };
+  auto is_flat = [&](const Box& b) {
+    const DVec3 e = extent(b);
+    const double big = std::max({e.x, e.y, e.z}), small = std::min({e.x, e.y, e.z});
+    return small < 0.01 * big;
+  };
+  Box rest;
+  for (const Box& b : object_boxes_)
+    if (b.lo.x <= b.hi.x && !is_flat(b)) {
+      rest.lo = glm::min(rest.lo, b.lo);
+      rest.hi = glm::max(rest.hi, b.hi);
+    }
+  if (!(rest.lo.x <= rest.hi.x)) {  // nothing but flat objects: frame them all
+    lo = lo_;
+    hi = hi_;
+    return;
+  }
+  const DVec3 re = extent(rest);
+  const double rest_size = std::max({re.x, re.y, re.z});
+  for (const Box& b : object_boxes_) {
+    if (!(b.lo.x <= b.hi.x) || !is_flat(b)) continue;
+    const DVec3 e = extent(b);
+    if (std::max({e.x, e.y, e.z}) > 10.0 * rest_size) continue;
+    rest.lo = glm::min(rest.lo, b.lo);
+    rest.hi = glm::max(rest.hi, b.hi);
+  }
+  lo = rest.lo;
+  hi = rest.hi;
 }
 
 void SceneBuilder::add_sphere(DVec3 centre, double radius, uint32_t material) {
@@ -90,9 +136,11 @@ void SceneBuilder::add_sphere(DVec3 centre, double radius, uint32_t material) {
   sphere_centres_.push_back(centre);
   g.sphere_radius.push_back(static_cast<float>(radius));
   g.sphere_material.push_back(material);
-  g.sphere_object.push_back(new_object());
+  const uint32_t object = new_object();
+  g.sphere_object.push_back(object);
   lo_ = glm::min(lo_, centre - radius);
   hi_ = glm::max(hi_, centre + radius);
+  extend_object(object, centre - radius, centre + radius);
 }
 
 void SceneBuilder::add_quadric(const std::array<double, 10>& coef, const DMat4& local_to_world,
@@ -108,6 +156,7 @@ void SceneBuilder::add_quadric(const std::array<double, 10>& coef, const DMat4& 
       DVec3 w = DVec3(local_to_world * glm::dvec4(c, 1.0));
       lo_ = glm::min(lo_, w);
       hi_ = glm::max(hi_, w);
+      extend_object(object, w, w);
     }
   }
 }
@@ -128,7 +177,8 @@ void SceneBuilder::bounds(DVec3& lo, DVec3& hi) const {
 
 CameraSpec SceneBuilder::default_camera() const {
   CameraSpec c;
-  DVec3 lo = lo_, hi = hi_;
+  DVec3 lo, hi;
+  framing_bounds(lo, hi);
   if (!(lo.x <= hi.x)) lo = hi = DVec3(0.0);
   DVec3 centre = 0.5 * (lo + hi);
   double r = 0.5 * glm::length(hi - lo);
@@ -230,7 +280,8 @@ Scene SceneBuilder::finish() {
 
   if (default_lights_) {
     const CameraSpec view = cam;
-    DVec3 lo = lo_, hi = hi_;
+    DVec3 lo, hi;
+    framing_bounds(lo, hi);
     if (!(lo.x <= hi.x)) lo = hi = DVec3(0.0);
     const DVec3 centre = 0.5 * (lo + hi);
     const double r = std::max(0.5 * glm::length(hi - lo), 1e-6);

@@ -72,6 +72,11 @@ class SceneBuilder {
 
   /// World bounds of all bounded primitives (double).
   void bounds(DVec3& lo, DVec3& hi) const;
+  /// The bounds the default camera frames and the default lights are placed
+  /// from: those of the bounded primitives, less any flat object (thinnest
+  /// extent under 1 % of its largest) more than 10 times the size of all the
+  /// other objects together: a ground quad must not dwarf the model on it.
+  void framing_bounds(DVec3& lo, DVec3& hi) const;
 
   /// The default framing of BENCH_RAYS.md / DESIGN.md 3 for files without a camera.
   CameraSpec default_camera() const;
@@ -116,6 +121,12 @@ class SceneBuilder {
   std::vector<StagedQuadric> quadrics_;
   std::vector<DVec3> plane_points_;
   DVec3 lo_{INFINITY}, hi_{-INFINITY};
+  /// Per object id: the world box of its bounded primitives (empty when it has none).
+  struct Box {
+    DVec3 lo{INFINITY}, hi{-INFINITY};
+  };
+  std::vector<Box> object_boxes_;
+  void extend_object(uint32_t object, DVec3 lo, DVec3 hi);
 };
 
 }  // namespace whitted

@@ -249,7 +249,8 @@ TEST(InfoCommand, SummarisesWhatWasLoaded) {
       EXPECT_EQ(m["role"], "refractive");
     }
     if (m["name"] == "floor") {
-      EXPECT_EQ(m["role"], "diffuse, textured");
+      EXPECT_EQ(m["role"], "diffuse");
+      EXPECT_EQ(m["uses"], nlohmann::json::array({"diffuse texture"}));
     }
   }
   EXPECT_EQ(j["textures"].size(), 1u);

@@ -801,5 +801,61 @@ TEST(GltfInfo, ListsScenesCamerasAndWhatEachMaterialUses) {
   EXPECT_NE(std::find(uses.begin(), uses.end(), "one-sided"), uses.end()) << uses.dump();
 }
 
+TEST(GltfLoader, SkinsAreEvaluatedInTheStoredPose) {
+  test::TempDir dir;
+  json d = quad_document();
+  // Vertices 0 and 1 follow joint 0 (at the origin), 2 and 3 joint 1 (moved to z = 5).
+  std::string buf;
+  append(buf, std::vector<uint8_t>{0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
+  append(buf, std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
+  d["buffers"].push_back(
+      {{"byteLength", buf.size()}, {"uri", "data:application/octet-stream;base64," + base64(buf)}});
+  d["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 0}, {"byteLength", 16}});
+  d["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 16}, {"byteLength", 64}});
+  d["accessors"].push_back(
+      {{"bufferView", 4}, {"componentType", 5121}, {"count", 4}, {"type", "VEC4"}});
+  d["accessors"].push_back(
+      {{"bufferView", 5}, {"componentType", 5126}, {"count", 4}, {"type", "VEC4"}});
+  d["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = 4;
+  d["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = 5;
+  // The skinned node's own translation is ignored, as the spec says.
+  d["nodes"] = json::array({{{"mesh", 0}, {"skin", 0}, {"translation", {100, 0, 0}}},
+                            {{"children", {2}}},
+                            {{"translation", {0, 0, 5}}}});
+  d["skins"] = json::array({{{"joints", {1, 2}}}});
+  d["scenes"][0]["nodes"] = {0, 1};
+  const Scene s = load_doc(dir, d);
+  ASSERT_EQ(s.geometry.positions.size(), 4u);
+  EXPECT_NEAR(glm::length(world_position(s, 0) - DVec3(0, 0, 0)), 0.0, 1e-5);
+  EXPECT_NEAR(glm::length(world_position(s, 1) - DVec3(1, 0, 0)), 0.0, 1e-5);
+  EXPECT_NEAR(glm::length(world_position(s, 2) - DVec3(1, 1, 5)), 0.0, 1e-5);
+  EXPECT_NEAR(glm::length(world_position(s, 3) - DVec3(0, 1, 5)), 0.0, 1e-5);
+  // A joint index beyond the skin is the primitive's error.
+  d["skins"][0]["joints"] = {1};
+  try {
+    load_doc(dir, d);
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("JOINTS_0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GltfLoader, MorphTargetsAtTheirDefaultWeights) {
+  test::TempDir dir;
+  json d = quad_document();
+  std::string buf;
+  append(buf, std::vector<float>{0, 0, 2, 0, 0, 2, 0, 0, 2, 0, 0, 2});  // lift everything by 2
+  d["buffers"].push_back(
+      {{"byteLength", buf.size()}, {"uri", "data:application/octet-stream;base64," + base64(buf)}});
+  d["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 0}, {"byteLength", 48}});
+  d["accessors"].push_back(
+      {{"bufferView", 4}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}});
+  d["meshes"][0]["primitives"][0]["targets"] = json::array({{{"POSITION", 4}}});
+  d["meshes"][0]["weights"] = {0.25};
+  EXPECT_NEAR(world_position(load_doc(dir, d), 0).z, 0.5, 1e-6);
+  d["nodes"][0]["weights"] = {1.0};  // a node's weights win over the mesh's
+  EXPECT_NEAR(world_position(load_doc(dir, d), 0).z, 2.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace whitted

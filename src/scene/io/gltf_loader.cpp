@@ -127,6 +127,9 @@ class GltfLoader {
       root_ptr_ = "/nodes";
     }
     on_path_.assign(model_.nodes.size(), 0);
+    node_world_.assign(model_.nodes.size(), DMat4(1.0));
+    world_known_.assign(model_.nodes.size(), 0);
+    for (int r : roots) place(r, xf, 0);
     for (size_t i = 0; i < roots.size(); ++i)
       node(roots[i], root_ptr_ + "/" + std::to_string(i), xf, 0);
 
@@ -150,8 +153,10 @@ class GltfLoader {
   std::string root_ptr_;
   std::vector<uint32_t> materials_;  ///< glTF material -> ours, made on first use
   uint32_t default_material_ = UINT32_MAX;
-  std::vector<char> on_path_;  ///< cycle detection in the node graph
-  bool warned_skin_ = false, warned_occlusion_ = false, warned_no_uvs_ = false;
+  std::vector<char> on_path_;      ///< cycle detection in the node graph
+  std::vector<DMat4> node_world_;  ///< place(): every node's world transform
+  std::vector<char> world_known_;
+  bool warned_occlusion_ = false, warned_no_uvs_ = false;
   struct CameraNode {
     int node, camera;
     DMat4 world;
@@ -251,6 +256,48 @@ class GltfLoader {
     return m;
   }
 
+  /// Every node's world transform, once each (the first path that reaches it:
+  /// glTF makes the node graph a tree), for the joints of skins. Cycles and
+  /// depth are reported by node(), which walks the same graph afterwards.
+  void place(int index, const DMat4& parent, int depth) {
+    if (index < 0 || static_cast<size_t>(index) >= model_.nodes.size() || depth > 1024) return;
+    if (world_known_[static_cast<size_t>(index)]) return;
+    world_known_[static_cast<size_t>(index)] = 1;
+    const tinygltf::Node& n = model_.nodes[static_cast<size_t>(index)];
+    const DMat4 world = parent * local_transform(n, "/nodes/" + std::to_string(index));
+    node_world_[static_cast<size_t>(index)] = world;
+    for (int c : n.children) place(c, world, depth + 1);
+  }
+
+  /// The skinning matrices of skin `index` in its rest pose: each joint's world
+  /// transform times its inverse bind matrix.
+  std::vector<DMat4> joint_matrices(int index, const Ptr& ref) const {
+    const tinygltf::Skin& sk = at(model_.skins, index, "skin", ref);
+    const Ptr sp = "/skins/" + std::to_string(index);
+    std::vector<double> ibm;
+    if (sk.inverseBindMatrices >= 0) {
+      ibm = read_accessor(sk.inverseBindMatrices, sp + "/inverseBindMatrices", TINYGLTF_TYPE_MAT4,
+                          {TINYGLTF_COMPONENT_TYPE_FLOAT}, "inverseBindMatrices");
+      if (ibm.size() < sk.joints.size() * 16)
+        fail(sp + "/inverseBindMatrices", "fewer matrices than joints");
+    }
+    std::vector<DMat4> joints(sk.joints.size());
+    for (size_t k = 0; k < sk.joints.size(); ++k) {
+      const int j = sk.joints[k];
+      at(model_.nodes, j, "node", sp + "/joints/" + std::to_string(k));
+      DMat4 inverse_bind(1.0);
+      if (!ibm.empty()) {
+        inverse_bind = glm::make_mat4(&ibm[16 * k]);
+        for (int c = 0; c < 4; ++c)
+          for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(inverse_bind[c][r]))
+              fail(sp + "/inverseBindMatrices", "expected finite numbers");
+      }
+      joints[k] = node_world_[static_cast<size_t>(j)] * inverse_bind;
+    }
+    return joints;
+  }
+
   void node(int index, const Ptr& ref, const DMat4& parent, int depth) {
     const tinygltf::Node& n = at(model_.nodes, index, "node", ref);
     const Ptr p = "/nodes/" + std::to_string(index);
@@ -258,13 +305,8 @@ class GltfLoader {
     if (depth > 1024) fail(p, "node hierarchy deeper than 1024");
     on_path_[static_cast<size_t>(index)] = 1;
     const DMat4 world = parent * local_transform(n, p);
-    if (n.skin >= 0 && !warned_skin_) {
-      b_.scene().warnings.add(path_ + ": " + p +
-                              ": skins are not evaluated; skinned meshes are drawn as stored "
-                              "(their bind pose) under their node's transform");
-      warned_skin_ = true;
-    }
-    if (n.mesh >= 0 || n.mesh < -1) mesh(n.mesh, p + "/mesh", world, n.weights);
+    if (n.skin < -1) fail(p + "/skin", "expected a non-negative index");
+    if (n.mesh >= 0 || n.mesh < -1) mesh(n.mesh, p + "/mesh", world, n.weights, n.skin, p);
     if (n.camera != -1) {
       at(model_.cameras, n.camera, "camera", p + "/camera");
       cameras_.push_back({index, n.camera, world});
@@ -434,9 +476,53 @@ class GltfLoader {
     return node_weights.empty() ? m.weights : node_weights;
   }
 
-  void mesh(int index, const Ptr& ref, const DMat4& world,
-            const std::vector<double>& node_weights = {}) {
+  /// Per vertex, the blend of the joint matrices by JOINTS_n / WEIGHTS_n (n = 0, 1);
+  /// empty when the primitive is not skinned.
+  std::vector<DMat4> skin_transforms(const tinygltf::Primitive& prim, const Ptr& p,
+                                     const std::vector<DMat4>& joints, size_t nv) const {
+    if (joints.empty()) return {};
+    std::vector<DMat4> out(nv, DMat4(0.0));
+    std::vector<double> total(nv, 0.0);
+    for (int set = 0; set < 2; ++set) {
+      const std::string js = "JOINTS_" + std::to_string(set), ws = "WEIGHTS_" + std::to_string(set);
+      int jc = 0, wc = 0;
+      const std::vector<double> j =
+          attribute(prim.attributes, js.c_str(), p, TINYGLTF_TYPE_VEC4, nv, jc);
+      const std::vector<double> w =
+          attribute(prim.attributes, ws.c_str(), p, TINYGLTF_TYPE_VEC4, nv, wc);
+      if (j.empty() != w.empty()) fail(p + "/attributes", js + " and " + ws + " go together");
+      for (size_t i = 0; i < j.size() / 4; ++i)
+        for (int k = 0; k < 4; ++k) {
+          const double weight = w[4 * i + static_cast<size_t>(k)];
+          if (weight == 0.0) continue;
+          const double joint = j[4 * i + static_cast<size_t>(k)];
+          if (!(joint >= 0 && joint < static_cast<double>(joints.size())) || !std::isfinite(weight))
+            fail(p + "/attributes/" + js, "joint " + std::to_string(joint) +
+                                              " out of range (the skin has " +
+                                              std::to_string(joints.size()) + ")");
+          out[i] += weight * joints[static_cast<size_t>(joint)];
+          total[i] += weight;
+        }
+    }
+    bool any = false;
+    for (size_t i = 0; i < nv; ++i) {
+      if (total[i] > 0) {
+        out[i] /= total[i];  // the spec asks for weights that sum to 1; tolerate others
+        any = true;
+      } else {
+        out[i] = joints[0];
+      }
+    }
+    return any ? out : std::vector<DMat4>{};
+  }
+
+  void mesh(int index, const Ptr& ref, const DMat4& world, const std::vector<double>& node_weights,
+            int skin, const Ptr& node_ptr) {
     const tinygltf::Mesh& m = at(model_.meshes, index, "mesh", ref);
+    // A skinned mesh is placed by its joints (the node's own transform is
+    // ignored, as the spec says), in the pose the nodes are stored in.
+    const std::vector<DMat4> joints =
+        skin >= 0 ? joint_matrices(skin, node_ptr + "/skin") : std::vector<DMat4>{};
     const Ptr mp = "/meshes/" + std::to_string(index);
     const DMat3 nxf = glm::transpose(glm::inverse(DMat3(world)));
     const DMat3 txf = DMat3(world);
@@ -477,14 +563,19 @@ class GltfLoader {
       for (double x : pos)
         if (!std::isfinite(x))
           fail("/accessors/" + std::to_string(pos_it->second), "POSITION is not finite");
+      const std::vector<DMat4> skinned = skin_transforms(prim, p, joints, nv);
+      auto xf_of = [&](size_t i) -> const DMat4& { return skinned.empty() ? world : skinned[i]; };
+      const bool mirrored = skinned.empty() ? flip : glm::determinant(DMat3(skinned.front())) < 0;
       std::vector<DVec3> world_pos(nv), normals;
       for (size_t i = 0; i < nv; ++i)
-        world_pos[i] = DVec3(world * glm::dvec4(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0));
+        world_pos[i] =
+            DVec3(xf_of(i) * glm::dvec4(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0));
       if (!n.empty()) {
         normals.assign(nv, DVec3(0.0));
         for (size_t i = 0; i < nv; ++i) {
           DVec3 v(n[3 * i], n[3 * i + 1], n[3 * i + 2]);
-          normals[i] = std::isfinite(v.x + v.y + v.z) ? nxf * v : DVec3(0.0);
+          const DMat3 nx = skinned.empty() ? nxf : glm::transpose(glm::inverse(DMat3(skinned[i])));
+          normals[i] = std::isfinite(v.x + v.y + v.z) ? nx * v : DVec3(0.0);
         }
       }
       auto texcoords = [&](const char* name) {
@@ -523,10 +614,11 @@ class GltfLoader {
         if (!t.empty()) {
           tangents.resize(nv);
           for (size_t i = 0; i < nv; ++i) {
-            const DVec3 d = txf * DVec3(t[4 * i], t[4 * i + 1], t[4 * i + 2]);
+            const DVec3 d = (skinned.empty() ? txf : DMat3(skinned[i])) *
+                            DVec3(t[4 * i], t[4 * i + 1], t[4 * i + 2]);
             const double len = glm::length(d);
             // A mirroring transform flips the bitangent's handedness.
-            const double w = (t[4 * i + 3] < 0 ? -1.0 : 1.0) * (flip ? -1.0 : 1.0);
+            const double w = (t[4 * i + 3] < 0 ? -1.0 : 1.0) * (mirrored ? -1.0 : 1.0);
             tangents[i] = len > 0 && std::isfinite(len)
                               ? glm::vec4(Vec3(d / len), static_cast<float>(w))
                               : glm::vec4(0.f);
@@ -566,7 +658,7 @@ class GltfLoader {
       } else {
         for (size_t i = 1; i + 1 < idx.size(); ++i) tris.emplace_back(idx[0], idx[i], idx[i + 1]);
       }
-      if (flip)
+      if (mirrored)
         for (glm::uvec3& t : tris) std::swap(t.y, t.z);
       if (tris.empty()) continue;
       const uint32_t mats[1] = {material(prim.material, p + "/material", !uvs.empty())};
@@ -614,6 +706,10 @@ class GltfLoader {
     if (auto e = gm.extensions.find("KHR_materials_volume"); e != gm.extensions.end()) {
       const tinygltf::Value& v = e->second;
       mp.thickness = static_cast<float>(number_or(v, "thicknessFactor", 0.0));
+      if (v.IsObject() && v.Has("thicknessTexture"))
+        b_.scene().warnings.add(path_ + ": " + p +
+                                ": thicknessTexture is not read (thicknessFactor > 0 alone makes "
+                                "the mesh a refracting volume)");
       mp.attenuation_distance = static_cast<float>(number_or(v, "attenuationDistance", kInfinity));
       if (v.IsObject() && v.Has("attenuationColor") && v.Get("attenuationColor").IsArray() &&
           v.Get("attenuationColor").ArrayLen() == 3) {
@@ -782,9 +878,12 @@ class GltfLoader {
       // three.js, Blender's importer) turn it by -rotation in v-up terms.
       tex.uv_matrix = uv_transform_matrix(offset, -rot, scale);
     }
-    if (tex_coord < 0 || tex_coord > 1)
-      fail(p + "/texCoord", "TEXCOORD_" + std::to_string(tex_coord) +
-                                " is not supported (TEXCOORD_0 and TEXCOORD_1 are)");
+    if (tex_coord < 0 || tex_coord > 1) {
+      b_.scene().warnings.add(
+          path_ + ": " + p + "/texCoord: TEXCOORD_" + std::to_string(tex_coord) +
+          " is not supported (TEXCOORD_0 and TEXCOORD_1 are); using TEXCOORD_0");
+      tex_coord = 0;
+    }
     tex.uv_set = tex_coord;
     if (!has_uvs && !warned_no_uvs_) {
       b_.scene().warnings.add(path_ + ": " + p + ": texture on a primitive without TEXCOORD_0");
