@@ -15,6 +15,7 @@
 #include "scene/limits.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -130,6 +131,12 @@ void write_surface_previews(const std::string& output, const RenderResult& r,
     }
     write_raw_image(sibling(output, "." + name + ".png"), w, h, 3, px, {"R", "G", "B"});
   }
+}
+
+std::string lower_extension_of(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
 }
 
 /// Warns when more than 5 % of the pixels the camera sees come out of the PNG
@@ -462,7 +469,7 @@ int run_render(const RenderArgs& a) {
     const float scale = static_cast<float>(std::exp2(scene.settings.exposure));
     for (float& v : result.film.rgb) v *= scale;
   }
-  warn_if_clipped(result, meta.tonemap);
+  if (lower_extension_of(a.output) == ".png") warn_if_clipped(result, meta.tonemap);
   std::vector<NamedChannel> aovs;
   std::vector<float> versus_cost, cost_diff;
   if (cost) {

@@ -154,7 +154,8 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
           }
           if (stop_requested(options)) continue;
           bool abandoned = false;
-          ShadowCache shadow_cache;  // a tile's pixels are neighbours: they share occluders
+          ShadowCache shadow_cache;    // a tile's pixels are neighbours: they share occluders
+          FirstHit first[kMaxPacket];  // reset after each sample that fills one
           for (int y = y0; y < y1 && !abandoned; ++y) {
             abandoned = stop_requested(options);
             // Runs of up to kMaxPacket neighbouring pixels: their camera rays
@@ -166,7 +167,6 @@ void render_tiles(const Scene& scene, const RenderOptions& options,
               const int n = std::min(run, x1 - xr);
               TraceContext ctx[kMaxPacket];
               Color sum[kMaxPacket];
-              FirstHit first[kMaxPacket];
               int aov_hits[kMaxPacket] = {};
               for (int i = 0; i < n; ++i) {
                 ctx[i].shadow_cache = &shadow_cache;

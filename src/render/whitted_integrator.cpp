@@ -60,9 +60,15 @@ WhittedIntegrator<kCount>::WhittedIntegrator(const Scene& scene,
     cone_angle_ = pixel_spread;
   else
     cone_width_ = pixel_spread;
+  const bool vertex_colors = !intersector.geometry().vertex_colors.empty();
   for (const Material& m : scene.materials) {
     any_cutout_ = any_cutout_ || m.has_cutout();
     any_see_through_ = any_see_through_ || m.has_cutout() || !m.double_sided;
+    base_.push_back(ShadingCoefficients::of(m));
+    const bool maps =
+        m.diffuse_texture >= 0 || m.emission_texture >= 0 || m.normal_texture >= 0 ||
+        (m.pbr && (m.pbr->metallic_roughness_texture >= 0 || m.pbr->transmission_texture >= 0));
+    varies_.push_back((maps && textures) || vertex_colors);
   }
 }
 
@@ -328,10 +334,15 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
                                        TraceContext& ctx) const {
   SurfaceInfo s = intersector_.geometry().surface(ray, hit);
   const Material& mat = scene_.materials[s.material];
-  Color emission, albedo;
   FirstHit* first = depth == 1 && ctx.first_hit && !ctx.first_hit->hit ? ctx.first_hit : nullptr;
-  const ShadingCoefficients m =
-      coefficients_at(mat, ray, hit, s, travelled, emission, first ? &albedo : nullptr);
+  // Most materials are the same at every hit: their coefficients are read, not copied.
+  Color emission = mat.emission;
+  Color albedo = mat.pbr ? mat.pbr->base_color : mat.diffuse;
+  ShadingCoefficients varied;
+  const bool varies = varies_[s.material];
+  if (varies)
+    varied = coefficients_at(mat, ray, hit, s, travelled, emission, first ? &albedo : nullptr);
+  const ShadingCoefficients& m = varies ? varied : base_[s.material];
   if (first) *first = {true, hit.t * glm::length(ray.dir), s.n_shading, albedo, s.object, s.p};
   const Color kd = m.diffuse, ka = m.ambient;
   const Vec3 wo = -glm::normalize(ray.dir);

@@ -14,6 +14,7 @@
 #include "scene/scene.h"
 
 #include <array>
+#include <vector>
 
 namespace whitted {
 
@@ -121,6 +122,10 @@ class WhittedIntegrator {
   float cone_width_ = 0.f;  ///< orthographic: constant footprint
   Numerics numerics_;       ///< the geometry's, read once
   float spawn_tmin_;
+  /// Per material: its coefficients, and whether textures or vertex colours
+  /// vary them per hit (then coefficients_at computes them at each hit).
+  std::vector<ShadingCoefficients> base_;
+  std::vector<uint8_t> varies_;
   /// Some material is cut out, blended or one-sided: hits must be filtered.
   bool any_see_through_ = false;
   bool any_cutout_ = false;  ///< some material is cut out or blended (shadow rays too)

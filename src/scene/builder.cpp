@@ -21,6 +21,13 @@ void append_padded(std::vector<T>& all, std::span<const T> values, size_t base, 
     all.insert(all.end(), values.begin(), values.end());
 }
 
+/// Room for `more` elements, growing geometrically: one large mesh is one
+/// allocation, many small ones stay amortised O(1) each.
+template <class T>
+void grow(std::vector<T>& v, size_t more) {
+  if (v.capacity() - v.size() < more) v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+}
+
 }  // namespace
 
 SceneBuilder::SceneBuilder(std::string path, Limits limits) : limits_(limits) {
@@ -74,6 +81,9 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
   append_padded(uvs1_, extras.uvs1, base, positions.size(), Vec2(0.f));
   append_padded(colors_, extras.colors, base, positions.size(), glm::vec4(1.f));
   append_padded(tangents_, extras.tangents, base, positions.size(), glm::vec4(0.f));
+  grow(g.tri_indices, indices.size());
+  grow(g.tri_material, indices.size());
+  grow(g.tri_object, indices.size());
   DVec3 mesh_lo(INFINITY), mesh_hi(-INFINITY);
   for (size_t i = 0; i < indices.size(); ++i) {
     const glm::uvec3 t = indices[i];

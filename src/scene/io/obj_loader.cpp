@@ -1,5 +1,6 @@
 #include "scene/io/obj_loader.h"
 
+#include "scene/io/load.h"
 #include "scene/polygon.h"
 
 #include <tiny_obj_loader.h>
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -75,21 +77,33 @@ Material from_mtl(const tinyobj::material_t& m) {
 /// tinyobjloader reads "nan", "inf" or "1e999" in a vertex as 0 or infinity
 /// without a word; check every number of the v, vn and vt lines first, with a line number.
 void check_vertex_numbers(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  for (size_t number = 1; std::getline(in, line); ++number) {
-    size_t pos = line.find_first_not_of(" \t");
-    if (pos == std::string::npos || line[pos] != 'v') continue;
-    std::istringstream tokens(line.substr(pos));
-    std::string keyword, token;
-    tokens >> keyword;
+  // One pass over the bytes (a stream and a string per token took 0.4 s on a
+  // 1M-triangle file, longer than tinyobjloader's own parse).
+  const std::string text = read_file(path);
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  for (size_t number = 1; p < end; ++number) {
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+    if (!eol) eol = end;
+    const char* q = p;
+    p = eol + 1;
+    while (q < eol && blank(*q)) ++q;
+    if (q == eol || *q != 'v') continue;
+    const char* k = q;
+    while (k < eol && !blank(*k)) ++k;
+    const std::string_view keyword(q, static_cast<size_t>(k - q));
     if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
-    while (tokens >> token) {
+    for (;;) {
+      while (k < eol && blank(*k)) ++k;
+      if (k == eol) break;
+      const char* t = k;
+      while (k < eol && !blank(*k)) ++k;
       double value = 0;
-      auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-      if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(value))
-        throw InputError(path + ":" + std::to_string(number) + ": '" + token +
-                         "' is not a finite number (in a '" + keyword + "' line)");
+      auto [stop, ec] = std::from_chars(t, k, value);
+      if (ec != std::errc() || stop != k || !std::isfinite(value))
+        throw InputError(path + ":" + std::to_string(number) + ": '" + std::string(t, k) +
+                         "' is not a finite number (in a '" + std::string(keyword) + "' line)");
     }
   }
 }
@@ -255,6 +269,12 @@ void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& 
   std::vector<uint32_t> corner;
   std::vector<DVec3> corner_pos;
   std::vector<glm::uvec3> local;
+  size_t triangles = 0;
+  for (const tinyobj::shape_t& shape : shapes)
+    for (const unsigned int fv : shape.mesh.num_face_vertices) triangles += fv >= 3 ? fv - 2 : 0;
+  faces.reserve(triangles);
+  face_material.reserve(triangles);
+  if (split) positions.reserve(nv);
   for (const tinyobj::shape_t& shape : shapes) {
     size_t offset = 0;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
