@@ -27,7 +27,9 @@ add_library(whitted_core STATIC
   app/stats_json.cpp
   app/stress_command.cpp
   app/sweep_command.cpp
-  core/atomic_file.cpp
+  core/input_file.cpp
+  core/output_file.cpp
+  core/temporary_files.cpp
   geometry/quadric.cpp
   geometry/sphere.cpp
   geometry/textbook.cpp

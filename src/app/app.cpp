@@ -1,5 +1,7 @@
 #include "app/app.h"
 
+#include "app/interrupt.h"
+
 #include "app/diff_command.h"
 #include "app/info_command.h"
 #include "app/regress_command.h"
@@ -76,6 +78,7 @@ int run_app(int argc, const char* const* argv) {
     return kExitBadInput;
   }
 
+  const InterruptGuard interrupts;  // SIGINT/SIGTERM end every command promptly
   try {
     if (render_cmd->parsed()) return run_render(render_args);
     if (check_cmd->parsed()) return run_check(check_args);

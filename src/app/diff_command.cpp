@@ -2,6 +2,7 @@
 
 #include "app/stats_json.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "image/heatmap.h"
 
 #include <nlohmann/json.hpp>
@@ -90,6 +91,14 @@ int run_diff(const DiffArgs& a) {
   try {
     ia = read_image(a.a);
     ib = read_image(a.b);
+    // An output naming an input would destroy what is being compared.
+    for (const auto& [option, out] : {std::pair<const char*, const std::string&>{"-o", a.diff_out},
+                                      {"--heatmap", a.heatmap},
+                                      {"--json", a.json}})
+      for (const std::string& in : {a.a, a.b})
+        if (!out.empty() && same_file(out, in))
+          throw InputError(std::string(option) + " " + out + ": is an input of this diff ('" + in +
+                           "'); choose another output (nothing was written)");
   } catch (const InputError& e) {
     std::fprintf(stderr, "whitted: %s\n", e.what());
     return static_cast<int>(DiffStatus::kFileError);
@@ -101,14 +110,21 @@ int run_diff(const DiffArgs& a) {
   else
     std::fputs(report.c_str(), stdout);
   std::fflush(stdout);
-  if (r.status != DiffStatus::kSizeMismatch) {
-    if (!a.diff_out.empty() && (!a.diff_only_on_fail || r.status == DiffStatus::kFail))
-      write_raw_image(a.diff_out, ia.width, ia.height, ia.channels,
-                      difference_image(ia, ib, a.absolute, a.scale), ia.channel_names);
-    if (!a.heatmap.empty())
-      write_image(a.heatmap, error_heatmap(r.flip.error, r.width, r.height), ImageMetadata{});
+  // An output that cannot be written is a file problem (4), whatever the verdict:
+  // a failing comparison must not look like a mere warning (1).
+  try {
+    if (r.status != DiffStatus::kSizeMismatch) {
+      if (!a.diff_out.empty() && (!a.diff_only_on_fail || r.status == DiffStatus::kFail))
+        write_raw_image(a.diff_out, ia.width, ia.height, ia.channels,
+                        difference_image(ia, ib, a.absolute, a.scale), ia.channel_names);
+      if (!a.heatmap.empty())
+        write_image(a.heatmap, error_heatmap(r.flip.error, r.width, r.height), ImageMetadata{});
+    }
+    if (!a.json.empty()) write_text_file(a.json, to_json(a, r).dump(2) + "\n");
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "whitted: %s\n", e.what());
+    return static_cast<int>(DiffStatus::kFileError);
   }
-  if (!a.json.empty()) write_text_file(a.json, to_json(a, r).dump(2) + "\n");
   return static_cast<int>(r.status);
 }
 

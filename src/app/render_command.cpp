@@ -6,6 +6,8 @@
 #include "app/progress.h"
 #include "app/stats_json.h"
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/output_file.h"
 #include "image/heatmap.h"
 #include "image/image_io.h"
 #include "image/tonemap.h"
@@ -21,6 +23,7 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -336,9 +339,11 @@ RenderJob prepare_render(const RenderArgs& a) {
   if (a.exposure != kUnsetExposure) scene.settings.exposure = a.exposure;
   if (!a.tonemap.empty()) scene.settings.tonemap = a.tonemap;
   if (!a.environment.empty()) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(a.environment, ec))
-      throw InputError("--environment " + a.environment + ": cannot open file");
+    try {
+      check_input_file(a.environment, limits.file_bytes());
+    } catch (const InputError& e) {
+      throw InputError(std::string("--environment ") + e.what());
+    }
     scene.textures.push_back(environment_texture(a.environment, "--environment"));
     scene.settings.environment.texture = static_cast<int32_t>(scene.textures.size() - 1);
   }
@@ -347,6 +352,8 @@ RenderJob prepare_render(const RenderArgs& a) {
   if (a.width > 0) scene.image.width = a.width;
   if (a.height > 0) scene.image.height = a.height;
   if (a.spp > 0) scene.settings.spp = a.spp;
+  scene.settings.max_texture_size = limits.texture_size;
+  scene.settings.max_rays_per_pixel = limits.rays_per_pixel;
   if (a.aa == "none") scene.settings.spp = 1;
   if (!a.error_color.empty()) {
     for (float c : a.error_color)
@@ -384,10 +391,64 @@ RenderJob prepare_render(const RenderArgs& a) {
   return job;
 }
 
+namespace {
+
+/// Every output of the run, checked before anything is traced: images go only
+/// to regular files or new paths, no output may name an input of the run (the
+/// scene, an include, a mesh, a texture, ...), and --partial replaces only a
+/// partial image of ours.
+void check_outputs(const RenderArgs& a, const Scene& scene, bool cost) {
+  std::vector<std::pair<std::string, std::string>> outputs;  // option, path
+  outputs.emplace_back("-o", a.output);
+  if (cost) {
+    outputs.emplace_back("-o (cost heatmap)", sibling(a.output, ".cost.png"));
+    if (!a.versus.empty())
+      outputs.emplace_back("-o (cost difference)",
+                           sibling(a.output, ".cost-vs-" + a.versus + ".png"));
+  }
+  for (const auto& [option, path] : outputs) check_image_output(path, option);
+  const std::string partial = partial_path(a.output);
+  if (a.partial || a.resume) {
+    check_image_output(partial, "--partial");
+    outputs.emplace_back("--partial", partial);
+  }
+  if (!a.stats_path.empty()) {
+    try {
+      resolve_output(a.stats_path);
+    } catch (const OutputError& e) {
+      throw InputError(std::string("--stats ") + e.what());
+    }
+    outputs.emplace_back("--stats", a.stats_path);
+  }
+  std::vector<std::string> inputs = scene.inputs;
+  inputs.push_back(a.scene);
+  if (!a.environment.empty()) inputs.push_back(a.environment);
+  for (const auto& [option, path] : outputs) {
+    for (const std::string& input : inputs)
+      if (same_file(path, input))
+        throw InputError(option + " " + path + ": is an input of this render ('" + input +
+                         "'); choose another output (nothing was written)");
+    for (const auto& [other_option, other] : outputs)
+      if (&other != &path && same_file(path, other))
+        throw InputError(option + " " + path + " and " + other_option + " " + other +
+                         ": the same file");
+  }
+  if (a.partial && !a.resume) {
+    std::error_code ec;
+    if (std::filesystem::symlink_status(partial, ec).type() !=
+            std::filesystem::file_type::not_found &&
+        !is_partial_image(partial))
+      throw InputError("--partial: " + partial +
+                       " exists and is not a partial image of whitted render --partial; "
+                       "it is not replaced (move it away)");
+  }
+}
+
+}  // namespace
+
 int run_render(const RenderArgs& a) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
-  const InterruptGuard interrupts;  // a signal while loading stops before the first tile
   RenderJob job = prepare_render(a);
   const Scene& scene = job.scene;
   RenderOptions& options = job.options;
@@ -396,6 +457,7 @@ int run_render(const RenderArgs& a) {
 
   if ((a.partial || a.resume) && (cost || options.surface_aovs))
     throw InputError("--partial/--resume: not with --aov (the partial image keeps colour only)");
+  check_outputs(a, scene, cost);
   const std::string partial = partial_path(a.output);
   const std::string fingerprint = fingerprint_hex(render_fingerprint(scene, options));
   PartialImage resumed;
@@ -420,10 +482,16 @@ int run_render(const RenderArgs& a) {
                                : a.progress == "lines"         ? ProgressBar::Style::kLines
                                                                : ProgressBar::Style::kBar);
   options.progress = [&bar](int done, int total) { bar.update(done, total); };
-  options.stop = &interrupts.requested();
+  // Only the tile loop stops cooperatively (keeping finished tiles); a signal
+  // while loading or writing ends the run at once (app/interrupt.h).
+  std::optional<CooperativeInterrupts> interrupts(std::in_place);
+  options.stop = &interrupts->requested();
   RenderResult result = render(scene, options);
+  const int stop_signal = interrupts->signal();
+  options.stop = nullptr;
+  interrupts.reset();
   bar.finish();
-  if (result.stopped) {
+  if (result.stopped || stop_signal != 0) {
     const size_t finished =
         static_cast<size_t>(std::count(result.done.begin(), result.done.end(), uint8_t{1}));
     if (a.partial || a.resume) {
@@ -431,15 +499,14 @@ int run_render(const RenderArgs& a) {
       std::fprintf(stderr,
                    "whitted: interrupted (signal %d): %zu of %zu pixels finished, kept in %s; "
                    "continue with --resume. %s was not written.\n",
-                   interrupts.signal(), finished, result.done.size(), partial.c_str(),
-                   a.output.c_str());
+                   stop_signal, finished, result.done.size(), partial.c_str(), a.output.c_str());
     } else {
       std::fprintf(stderr,
                    "whitted: interrupted (signal %d): %zu of %zu pixels finished; nothing "
                    "written (--partial keeps them)\n",
-                   interrupts.signal(), finished, result.done.size());
+                   stop_signal, finished, result.done.size());
     }
-    return interrupts.exit_code();
+    return 128 + stop_signal;
   }
   if (result.nonfinite_pixels > 0) {
     const Color e = scene.settings.error_color;

@@ -1,7 +1,7 @@
 #include "app/stats_json.h"
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/output_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -94,16 +94,7 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = temporary_sibling(target);
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) {
-    discard_temporary(tmp);
-    throw OutputError(path + ": cannot write file");
-  }
-  commit_temporary(tmp, target);
+  write_output_file(path, text, true);  // --stats /dev/stdout is written in place
 }
 
 }  // namespace whitted

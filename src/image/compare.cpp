@@ -83,6 +83,9 @@ std::vector<float> linear_rgb(const ImageData& img) {
 DiffStatus decide(const DiffReport& r, const DiffThresholds& t) {
   // OpenImageIO 2.4's order: up to allowfailures failing pixels pass outright
   // (so warnings alone never turn a run without failures into a WARNING).
+  // Ours, not idiff's (2.4 passes an all-NaN image against anything): a NaN
+  // value in either image is a failure whatever the thresholds.
+  if (r.nan_a > 0 || r.nan_b > 0) return DiffStatus::kFail;
   if (r.nfail <= t.allow_failures) return DiffStatus::kPass;
   const double pixels = double(r.pixels);
   if (double(r.nfail) > t.fail_percent / 100.0 * pixels || r.max_error > t.hard_fail)
@@ -125,6 +128,8 @@ DiffReport diff_images(const ImageData& a, const ImageData& b, const DiffThresho
     r.a_at_max.assign(a.pixels.begin() + at, a.pixels.begin() + at + nc);
     r.b_at_max.assign(b.pixels.begin() + at, b.pixels.begin() + at + nc);
   }
+  for (float v : a.pixels) r.nan_a += std::isnan(v);
+  for (float v : b.pixels) r.nan_b += std::isnan(v);
   r.nfail_by_channel.assign(nc, 0);
   for (size_t i = 0; i < r.pixels; ++i)
     for (size_t c = 0; c < nc; ++c)
@@ -148,6 +153,9 @@ std::string format_report(const DiffReport& r, const DiffThresholds& t,
                           const std::vector<std::string>& names) {
   if (r.status == DiffStatus::kSizeMismatch) return "  " + r.message + "\n" + "SIZE MISMATCH\n";
   std::string s;
+  if (r.nan_a > 0 || r.nan_b > 0)
+    s += "  NaN values: " + std::to_string(r.nan_a) + " in image1, " + std::to_string(r.nan_b) +
+         " in image2 (any NaN fails)\n";
   if (r.max_error > 0.0) {
     s += "  Mean error = " + g6(r.mean_error) + "\n";
     s += "  RMS error = " + g6(r.rms_error) + "\n";

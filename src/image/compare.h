@@ -38,6 +38,7 @@ struct DiffReport {
   int max_x = 0, max_y = 0, max_c = 0;
   std::vector<float> a_at_max, b_at_max;  ///< both pixels where the error is largest
   uint64_t nwarn = 0, nfail = 0, pixels = 0;
+  uint64_t nan_a = 0, nan_b = 0;           ///< NaN values (pixel channels) in each image
   std::vector<uint64_t> nfail_by_channel;  ///< pixels whose channel c exceeds `fail`
   // Ours, on linear RGB (sRGB-encoded files are decoded first).
   double rel_mse = 0.0;  ///< pbrt's MRSE: mean (b - a)^2 / (a + 0.01)^2, a the reference

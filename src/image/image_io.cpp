@@ -1,8 +1,10 @@
 #include "image/image_io.h"
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/output_file.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -29,26 +31,31 @@ std::string checked_extension(const std::string& path) {
   return ext;
 }
 
-/// Writes through a temporary sibling renamed over `path` only once `write`
-/// has succeeded, so an existing image is never replaced by a partial one.
+/// Encodes the image in memory, then hands the bytes to write_output_file: so
+/// every byte written and the close are checked (OIIO's PNG writer does not
+/// report a full disk) and an existing image is never replaced by a partial one.
 template <class Write>
-void write_through_temporary(const std::string& path, const OIIO::ImageSpec& spec, Write&& write) {
+void write_through_temporary(const std::string& path, const OIIO::ImageSpec& spec_in,
+                             Write&& write) {
   const std::string ext = lower_extension(path);
-  const fs::path target(path);
-  const fs::path tmp = temporary_sibling(target);
   auto out = OIIO::ImageOutput::create(ext.substr(1));
   if (!out) throw OutputError(path + ": no image writer for '" + ext + "': " + OIIO::geterror());
-  bool ok = out->open(tmp.string(), spec);
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  OIIO::ImageSpec spec = spec_in;
+  void* proxy = &memory;
+  spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  bool ok = out->open(path, spec);
   if (ok) {
     ok = write(*out);
     ok = out->close() && ok;
   }
   if (!ok) {
-    std::string err = out->geterror();
-    discard_temporary(tmp);
+    const std::string err = out->geterror();
     throw OutputError(path + ": cannot write image: " + (err.empty() ? "unknown error" : err));
   }
-  commit_temporary(tmp, target);
+  write_output_file(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), false);
 }
 
 }  // namespace
@@ -162,9 +169,52 @@ void write_partial_image(const std::string& path, const PartialImage& partial) {
   });
 }
 
-PartialImage read_partial_image(const std::string& path) {
+namespace {
+
+/// Opens `path` for reading after checking that it is a regular file and that
+/// its header's size fits `limits`.
+std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path,
+                                               const ImageReadLimits& limits, const char* what) {
+  check_input_file(path);
   auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path + ": cannot read the partial image: " + OIIO::geterror());
+  if (!in) {
+    std::string err = OIIO::geterror();
+    throw InputError(path + ": cannot read " + what + ": " + (err.empty() ? "unknown error" : err));
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  const int64_t w = spec.width, h = spec.height, c = spec.nchannels;
+  if (w < 1 || h < 1 || c < 1 || spec.depth > 1)
+    throw InputError(path + ": " + what + " of " + std::to_string(w) + " x " + std::to_string(h) +
+                     " pixels and " + std::to_string(c) +
+                     " channels (expected at least 1 of each)");
+  if (w > limits.max_side || h > limits.max_side)
+    throw InputError(path + ": declares a " + std::to_string(w) + " x " + std::to_string(h) +
+                     " image, beyond the limit image-size=" + std::to_string(limits.max_side));
+  if (w * h * c * 4 > limits.max_bytes)
+    throw InputError(path + ": declares a " + std::to_string(w) + " x " + std::to_string(h) +
+                     " image of " + std::to_string(c) + " channels, more than " +
+                     std::to_string(limits.max_bytes >> 20) + " MiB as floats");
+  return in;
+}
+
+}  // namespace
+
+bool is_partial_image(const std::string& path) {
+  try {
+    check_input_file(path);
+  } catch (const InputError&) {
+    return false;
+  }
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    OIIO::geterror();  // clear it
+    return false;
+  }
+  return in->spec().get_int_attribute("whitted:partial") == 1;
+}
+
+PartialImage read_partial_image(const std::string& path, const ImageReadLimits& limits) {
+  auto in = open_checked(path, limits, "the partial image");
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.get_int_attribute("whitted:partial") != 1 || spec.nchannels != 4 ||
       spec.channelnames[3] != "whitted.done")
@@ -179,15 +229,27 @@ PartialImage read_partial_image(const std::string& path) {
     throw InputError(path + ": cannot read the partial image: " + in->geterror());
   p.done.assign(n, 0);
   for (size_t i = 0; i < n; ++i) {
-    p.done[i] = pixels[i * 4 + 3] == 1.f;
+    const float d = pixels[i * 4 + 3];
+    const bool bad_done = d != 0.f && d != 1.f;
+    const bool bad_pixel =
+        d == 1.f && !(pixels[i * 4] >= 0.f && pixels[i * 4 + 1] >= 0.f &&
+                      pixels[i * 4 + 2] >= 0.f && std::isfinite(pixels[i * 4]) &&
+                      std::isfinite(pixels[i * 4 + 1]) && std::isfinite(pixels[i * 4 + 2]));
+    if (bad_done || bad_pixel)
+      throw InputError(path + ": pixel (" + std::to_string(i % static_cast<size_t>(spec.width)) +
+                       ", " + std::to_string(i / static_cast<size_t>(spec.width)) + ") " +
+                       (bad_done ? "has a done flag that is neither 0 nor 1"
+                                 : "is finished but not a finite non-negative colour") +
+                       ": the partial image was not written by whitted render --partial "
+                       "(render without --resume)");
+    p.done[i] = d == 1.f;
     for (int c = 0; c < 3; ++c) p.film.rgb[i * 3 + c] = p.done[i] ? pixels[i * 4 + c] : 0.f;
   }
   return p;
 }
 
-ImageData read_image(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
+ImageData read_image(const std::string& path, const ImageReadLimits& limits) {
+  auto in = open_checked(path, limits, "image");
   const OIIO::ImageSpec& spec = in->spec();
   ImageData img;
   img.width = spec.width;

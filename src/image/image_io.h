@@ -60,8 +60,19 @@ struct ImageData {
   std::map<std::string, std::string> attributes;  ///< every header attribute, as text
 };
 
-/// Reads any image OpenImageIO can. Throws InputError naming the file.
-ImageData read_image(const std::string& path);
+/// What an image read may be: its header is checked against these before any
+/// pixel buffer is allocated (an EXR header can declare 100000 x 100000).
+struct ImageReadLimits {
+  int64_t max_side = 65536;              ///< width and height, each (image-size)
+  int64_t max_bytes = int64_t{4} << 30;  ///< float pixels of all channels
+};
+
+/// Reads any image OpenImageIO can, only from a regular file. Throws InputError
+/// naming the file.
+ImageData read_image(const std::string& path, const ImageReadLimits& limits = {});
+
+/// Whether `path` is a regular file whose header says write_partial_image wrote it.
+bool is_partial_image(const std::string& path);
 
 /// An interrupted render's finished pixels, for --resume: float RGB (exact,
 /// lossless) and a "done" channel, with the render's fingerprint and the image it
@@ -78,7 +89,7 @@ void write_partial_image(const std::string& path, const PartialImage& partial);
 
 /// Reads one written by write_partial_image; throws InputError naming the
 /// file when it is not one.
-PartialImage read_partial_image(const std::string& path);
+PartialImage read_partial_image(const std::string& path, const ImageReadLimits& limits = {});
 
 /// sRGB transfer function (IEC 61966-2-1) of a linear value clamped to [0, 1].
 float linear_to_srgb(float v);

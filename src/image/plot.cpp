@@ -1,10 +1,12 @@
 #include "image/plot.h"
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/output_file.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
@@ -116,13 +118,17 @@ bool write_pareto_plot(const std::string& path, const std::vector<PlotPoint>& al
              OIIO::ImageBufAlgo::TextAlignX::Center);
   write_text(kLeft, kTop - 18, text.y_label + "   -   " + text.title, 18, black);
 
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = temporary_sibling(target);
-  if (!img.write(tmp.string(), OIIO::TypeDesc::UINT8, "png")) {
-    discard_temporary(tmp);
-    throw OutputError(path + ": cannot write the plot (" + img.geterror() + ")");
-  }
-  commit_temporary(tmp, target);
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  OIIO::ImageSpec spec = img.spec();
+  void* proxy = &memory;
+  spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  auto out = OIIO::ImageOutput::create("png");
+  if (!out || !out->open(path, spec) || !img.write(out.get()) || !out->close())
+    throw OutputError(path + ": cannot write the plot (" +
+                      (out ? out->geterror() : OIIO::geterror()) + ")");
+  write_output_file(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), false);
   return !font.empty();
 }
 

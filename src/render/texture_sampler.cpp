@@ -27,17 +27,20 @@ float srgb_to_linear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
+/// The cell index along one axis; 0 where the quotient leaves long long's
+/// range (a converted infinity or NaN would be undefined behaviour).
+long long cell(double coordinate, double size) {
+  const double f = std::floor(coordinate / size);
+  return std::isfinite(f) && std::abs(f) < 9e18 ? static_cast<long long>(f) : 0;
+}
+
 Color checker(const Texture& t, Vec2 uv, const DVec3& world) {
   const double size = t.checker_size;
   long long parity;
-  if (t.checker_space == CheckerSpace::kWorld) {
-    parity = static_cast<long long>(std::floor(world.x / size)) +
-             static_cast<long long>(std::floor(world.y / size)) +
-             static_cast<long long>(std::floor(world.z / size));
-  } else {
-    parity = static_cast<long long>(std::floor(uv.x / size)) +
-             static_cast<long long>(std::floor(uv.y / size));
-  }
+  if (t.checker_space == CheckerSpace::kWorld)
+    parity = cell(world.x, size) + cell(world.y, size) + cell(world.z, size);
+  else
+    parity = cell(uv.x, size) + cell(uv.y, size);
   return (parity & 1) ? t.checker_b : t.checker_a;
 }
 
@@ -47,6 +50,47 @@ OIIO::ImageInput* create_png_input() {
 }
 OIIO::ImageInput* create_jpeg_input() {
   return OIIO::ImageInput::create("jpeg").release();
+}
+
+}  // namespace
+
+namespace {
+
+std::string one_line_of(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s.size() > 300 ? s.substr(0, 300) + "..." : s;
+}
+
+/// The header's size against the limit, then every pixel decoded once through
+/// the cache (whose tiles rendering then reuses): a file with a valid header but
+/// corrupt or truncated pixel data is an error naming it before the first tile,
+/// instead of magenta pixels later.
+void check_and_decode(OIIO::TextureSystem* system, OIIO::ustring name, const OIIO::ImageSpec& spec,
+                      const Texture& t, int64_t max_size) {
+  const int64_t w = spec.width, h = spec.height;
+  if (w > max_size || h > max_size || w < 1 || h < 1)
+    throw InputError(t.file + ": a " + std::to_string(w) + " x " + std::to_string(h) +
+                     " texture, beyond the limit texture-size=" + std::to_string(max_size) +
+                     " (raise it with --limit texture-size=N), referenced by " + t.referenced_by);
+  const int channels = std::clamp(spec.nchannels, 1, 4);
+  constexpr int64_t kBandBytes = int64_t{8} << 20;
+  const int64_t rows = std::clamp<int64_t>(kBandBytes / (w * channels), 1, h);
+  std::vector<uint8_t> band(static_cast<size_t>(rows * w * channels));
+  OIIO::ImageCache* cache = system->imagecache();
+  for (int64_t y = 0; y < h; y += rows) {
+    const int y1 = static_cast<int>(std::min(h, y + rows));
+    if (!cache->get_pixels(name, 0, 0, spec.x, spec.x + spec.width, spec.y + static_cast<int>(y),
+                           spec.y + y1, spec.z, spec.z + 1, 0, channels, OIIO::TypeDesc::UINT8,
+                           band.data())) {
+      std::string err = cache->geterror();
+      system->geterror();
+      while (!err.empty() && err.back() == '\n') err.pop_back();
+      throw InputError(t.file + ": cannot decode texture" +
+                       (err.empty() ? "" : " (" + one_line_of(err) + ")") + " referenced by " +
+                       t.referenced_by);
+    }
+  }
 }
 
 }  // namespace
@@ -100,6 +144,7 @@ TextureSampler::TextureSampler(const Scene& scene)
       throw InputError(t.file + ": cannot read texture" + (err.empty() ? "" : " (" + err + ")") +
                        " referenced by " + t.referenced_by);
     }
+    check_and_decode(im.system, name, *spec, t, scene.settings.max_texture_size);
     im.channels[i] = std::clamp(spec->nchannels, 1, 4);
     const OIIO::TypeDesc::BASETYPE base = OIIO::TypeDesc::BASETYPE(spec->format.basetype);
     im.srgb[i] = t.srgb && (base == OIIO::TypeDesc::UINT8 || base == OIIO::TypeDesc::UINT16);

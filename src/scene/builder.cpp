@@ -1,5 +1,7 @@
 #include "scene/builder.h"
 
+#include "core/input_file.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
@@ -42,6 +44,43 @@ void SceneBuilder::reserve_primitives(size_t more) {
   primitives_ += static_cast<int64_t>(more);
 }
 
+std::string SceneBuilder::read_input(const std::string& path) {
+  std::string text = read_input_file(path, limits_.file_bytes());
+  if (input_set_.insert(path).second) scene_.inputs.push_back(path);
+  return text;
+}
+
+void SceneBuilder::check_input(const std::string& path) {
+  check_input_file(path, limits_.file_bytes());
+  if (input_set_.insert(path).second) scene_.inputs.push_back(path);
+}
+
+void SceneBuilder::count_instances(uint64_t n, const std::string& where) {
+  instances_ += n;
+  if (instances_ > static_cast<uint64_t>(limits_.instances))
+    throw InputError(where + ": expanding node hierarchies and includes places more than " +
+                     std::to_string(limits_.instances) +
+                     " objects (the limit instances; a child listed twice at every level "
+                     "doubles them; raise it with --limit instances=N)");
+}
+
+void SceneBuilder::count_vertices(uint64_t n, const std::string& where) {
+  vertices_ += n;
+  if (vertices_ > static_cast<uint64_t>(limits_.vertices))
+    throw InputError(where + ": more than " + std::to_string(limits_.vertices) +
+                     " vertices in the scene (the limit vertices; raise it with "
+                     "--limit vertices=N)");
+}
+
+void SceneBuilder::warn_once(const std::string& kind, const std::string& message) {
+  for (auto& [k, w] : repeated_)
+    if (k == kind) {
+      ++w.count;
+      return;
+    }
+  repeated_.push_back({kind, {message, 1}});
+}
+
 uint32_t SceneBuilder::add_material(Material m) {
   scene_.materials.push_back(std::move(m));
   return static_cast<uint32_t>(scene_.materials.size() - 1);
@@ -60,6 +99,11 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
                             std::span<const DVec3> normals, std::span<const Vec2> uvs,
                             std::span<const uint32_t> materials, const MeshExtras& extras) {
   reserve_primitives(indices.size());
+  if (positions.size() > static_cast<size_t>(limits_.vertices) ||
+      positions_.size() + positions.size() > static_cast<size_t>(limits_.vertices))
+    throw InputError(scene_.path + ": more than " + std::to_string(limits_.vertices) +
+                     " vertices in the scene (the limit vertices; raise it with "
+                     "--limit vertices=N)");
   Geometry& g = scene_.geometry;
   const uint32_t base = static_cast<uint32_t>(positions_.size());
   const uint32_t object = new_object();
@@ -99,6 +143,44 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
     lo_ = glm::min(lo_, mesh_lo);
     hi_ = glm::max(hi_, mesh_hi);
     extend_object(object, mesh_lo, mesh_hi);
+  }
+}
+
+void SceneBuilder::check_ranges(DVec3 origin) {
+  constexpr double kFloatMax = 3.4028234663852886e38;
+  constexpr double kDropped = 1.844e18;  // the structures leave such coordinates out
+  auto far = [&](DVec3 p) {
+    const DVec3 d = glm::abs(p - origin);
+    return std::max({d.x, d.y, d.z});
+  };
+  uint64_t unhittable = 0;
+  for (size_t o = 0; o < object_boxes_.size(); ++o) {
+    const Box& b = object_boxes_[o];
+    if (!(b.lo.x <= b.hi.x)) continue;
+    const double distance = std::max(far(b.lo), far(b.hi));
+    if (!(distance <= kDropped))
+      throw InputError(scene_.path + ": object " + std::to_string(o) + " lies " +
+                       std::to_string(distance) +
+                       " from the camera, beyond 1.8e18, where float coordinates cannot be "
+                       "traced (the float range ends at 3.4e38)");
+    const DVec3 e = b.hi - b.lo;
+    // Float spacing at that distance is distance * 2^-23; an object a few
+    // spacings wide cannot be hit reliably.
+    if (std::max({e.x, e.y, e.z}) < distance * 0x1p-19) ++unhittable;
+  }
+  if (unhittable)
+    scene_.warnings.add(scene_.path + ": " + std::to_string(unhittable) +
+                        " object(s) so far from the camera for their size that float "
+                        "precision cannot hit them reliably (move the camera or the object)");
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    const LightSpec& l = lights_[i];
+    const Color c = l.light.radiance;
+    if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b))
+      throw InputError(scene_.path + ": light " + std::to_string(i) +
+                       ": intensity or colour is not finite as a float (beyond 3.4e38)");
+    if (l.light.type != LightType::kDirectional && !(far(l.position) <= kFloatMax))
+      throw InputError(scene_.path + ": light " + std::to_string(i) +
+                       ": position beyond the float range (3.4e38)");
   }
 }
 
@@ -217,6 +299,11 @@ Scene SceneBuilder::finish() {
   const CameraSpec cam = camera_ ? *camera_ : default_camera();
   const DVec3 origin = floating_origin_ ? cam.eye : DVec3(0.0);
   scene_.origin = origin;
+  check_ranges(origin);
+  for (const auto& [kind, w] : repeated_)
+    scene_.warnings.add(w.count == 1
+                            ? w.first
+                            : w.first + " (and " + std::to_string(w.count - 1) + " more like it)");
 
   DVec3 forward = cam.look_at - cam.eye;
   if (!(glm::length(forward) > 0))

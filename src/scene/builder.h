@@ -10,6 +10,10 @@
 #include <array>
 #include <optional>
 #include <span>
+#include <string>
+#include <unordered_set>
+#include <utility>
+#include <vector>
 
 namespace whitted {
 
@@ -41,6 +45,20 @@ class SceneBuilder {
 
   /// The limits loaders check what a file asks for against.
   const Limits& limits() const { return limits_; }
+
+  /// Reads a file the scene names (only a regular file within file-mb; a NUL
+  /// byte in the name refused) and records it among the run's inputs.
+  std::string read_input(const std::string& path);
+  /// Checks a file that is read later (a texture) the same way and records it.
+  void check_input(const std::string& path);
+  /// Counts `n` more placements made by expanding a hierarchy (glTF nodes, JSON
+  /// includes) against the instances limit; `where` names the file and pointer.
+  void count_instances(uint64_t n, const std::string& where);
+  /// Counts `n` more decoded vertices against the vertices limit, before they
+  /// are allocated.
+  void count_vertices(uint64_t n, const std::string& where);
+  /// A warning that repeats per object or visit is printed once, with a count.
+  void warn_once(const std::string& kind, const std::string& message);
 
   uint32_t add_material(Material m);
   uint32_t new_object();
@@ -95,10 +113,20 @@ class SceneBuilder {
  private:
   /// Throws InputError when `more` primitives would pass limits_.primitives.
   void reserve_primitives(size_t more);
+  /// Objects and lights beyond the float range are errors; objects left out or
+  /// too small to hit at their distance are warnings.
+  void check_ranges(DVec3 origin);
 
   Scene scene_;
   Limits limits_;
   int64_t primitives_ = 0;
+  uint64_t instances_ = 0, vertices_ = 0;
+  std::unordered_set<std::string> input_set_;
+  struct RepeatedWarning {
+    std::string first;
+    uint64_t count = 0;
+  };
+  std::vector<std::pair<std::string, RepeatedWarning>> repeated_;  ///< by kind, in order
   std::optional<CameraSpec> camera_;
   bool floating_origin_ = true;
   bool default_lights_ = false;

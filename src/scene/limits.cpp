@@ -30,6 +30,14 @@ constexpr LimitInfo kLimits[] = {
     {"primitives", &Limits::primitives, (int64_t{1} << 31) - 1, "primitives in one scene"},
     {"accessor-numbers", &Limits::accessor_numbers, int64_t{1} << 31,
      "numbers in one glTF accessor"},
+    {"file-mb", &Limits::file_mb, int64_t{1} << 20, "size of any one input file, in MiB"},
+    {"instances", &Limits::instances, int64_t{1} << 31,
+     "objects placed by expanding glTF node hierarchies and JSON includes"},
+    {"vertices", &Limits::vertices, (int64_t{1} << 31) - 1, "vertices decoded in one scene"},
+    {"texture-size", &Limits::texture_size, int64_t{1} << 20,
+     "texture width and height, each, in pixels"},
+    {"rays-per-pixel", &Limits::rays_per_pixel, int64_t{1} << 40,
+     "rays traced for one pixel, all samples and bounces"},
 };
 
 int64_t physical_memory_bytes() {

@@ -26,6 +26,21 @@ struct Limits {
   /// Numbers in one glTF accessor (count x components): an accessor without a
   /// buffer view allocates them all, so this bounds it (2^26: 256 MB of floats).
   int64_t accessor_numbers = int64_t{1} << 26;
+  /// Bytes of any one file read (scene, include, mesh, buffer, texture), in MiB.
+  int64_t file_mb = 4096;
+  /// Placements of an object made by expanding glTF node hierarchies and JSON
+  /// includes: a DAG that lists a child twice at every level doubles per level.
+  int64_t instances = int64_t{1} << 20;
+  /// Vertices decoded in one scene (all meshes), so accessor reuse is bounded too;
+  /// loading stages about 100 bytes a vertex (2^23: ~0.8 GB).
+  int64_t vertices = int64_t{1} << 23;
+  /// Width and height of a texture, each.
+  int64_t texture_size = 32768;
+  /// Rays traced for one pixel (all samples, all bounces): nested glass would
+  /// otherwise double the ray tree at every interface.
+  int64_t rays_per_pixel = int64_t{1} << 16;
+
+  uint64_t file_bytes() const { return static_cast<uint64_t>(file_mb) << 20; }
 
   /// "film-mb=8192"; throws InputError naming --limit and the known names.
   void set(const std::string& entry);

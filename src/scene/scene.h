@@ -14,6 +14,12 @@
 namespace whitted {
 
 struct RenderSettings {
+  /// Largest texture width or height (the limit texture-size), checked from the
+  /// image's header before it is decoded.
+  int64_t max_texture_size = 32768;
+  /// Rays traced for one pixel, all samples and bounces (the limit
+  /// rays-per-pixel): beyond it a sample's remaining secondary rays are cut.
+  int64_t max_rays_per_pixel = int64_t{1} << 16;
   int max_depth = 5;
   float min_contribution = 0.f;
   int spp = 1;
@@ -72,6 +78,9 @@ struct Scene {
   uint32_t object_count = 0;
   Warnings warnings;
   SceneCatalogue catalogue;
+  /// Every file read for this scene (the scene, includes, meshes, material
+  /// libraries, buffers, textures): outputs must not name any of them.
+  std::vector<std::string> inputs;
 };
 
 /// The grey diffuse material every object gets without a `material`.

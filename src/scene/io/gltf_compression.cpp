@@ -156,10 +156,12 @@ class Decompressor {
       sources_[i] = base64_decoded(uri, comma + 1);
     } else {
       const std::string file = resolve_relative(path_, percent_decoded(uri));
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(file, ec))
-        fail("/buffers/" + std::to_string(i) + "/uri", "cannot open '" + file + "'");
-      sources_[i] = read_file(file);
+      try {
+        // The default file-mb, or the decoded-size bound if that is larger.
+        sources_[i] = read_file(file, std::max<uint64_t>(max_bytes_, uint64_t{4096} << 20));
+      } catch (const InputError& e) {
+        fail("/buffers/" + std::to_string(i) + "/uri", std::string("cannot open: ") + e.what());
+      }
     }
     loaded_[i] = 1;
     return sources_[i];

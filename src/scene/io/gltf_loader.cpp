@@ -50,6 +50,28 @@ bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::stri
   return true;
 }
 
+bool file_exists(const std::string& path, void*) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
+bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                     void* builder) {
+  try {
+    const std::string bytes = static_cast<SceneBuilder*>(builder)->read_input(path);
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const InputError& e) {
+    if (err) *err += std::string(e.what()) + "\n";
+    return false;
+  }
+}
+
+bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "writing files is not allowed while loading\n";
+  return false;
+}
+
 double number_or(const tinygltf::Value& obj, const char* key, double fallback) {
   if (!obj.IsObject() || !obj.Has(key)) return fallback;
   const tinygltf::Value& v = obj.Get(key);
@@ -62,14 +84,16 @@ class GltfLoader {
       : b_(b), path_(std::move(path)), options_(options) {}
 
   void load(const DMat4& xf) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path_, ec))
-      throw InputError(path_ + ": cannot open file");
+    b_.check_input(path_);
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keep_image_bytes, nullptr);
+    // Buffers and images are read through our checks too (no FIFO, device or
+    // directory; file-mb), and recorded as inputs.
+    loader.SetFsCallbacks(
+        {&file_exists, &tinygltf::ExpandFilePath, &read_whole_file, &refuse_write, &b_});
     std::string err, warn;
     const bool binary = file_extension(path_) == ".glb";
-    const std::string text = binary ? std::string() : read_file(path_);
+    const std::string text = binary ? std::string() : b_.read_input(path_);
     if (!binary && text.find_first_not_of(" \t\r\n") == std::string::npos)
       throw InputError(path_ + ": empty file (expected a glTF JSON document)");
     std::string bin;
@@ -302,6 +326,7 @@ class GltfLoader {
     const tinygltf::Node& n = at(model_.nodes, index, "node", ref);
     const Ptr p = "/nodes/" + std::to_string(index);
     if (on_path_[static_cast<size_t>(index)]) fail(p, "node is its own ancestor (a cycle)");
+    b_.count_instances(1, path_ + ": " + ref);
     if (depth > 1024) fail(p, "node hierarchy deeper than 1024");
     on_path_[static_cast<size_t>(index)] = 1;
     const DMat4 world = parent * local_transform(n, p);
@@ -533,7 +558,8 @@ class GltfLoader {
       const Ptr p = mp + "/primitives/" + std::to_string(pi);
       if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
           prim.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-        b_.scene().warnings.add(path_ + ": " + p + ": points and lines are not rendered; skipped");
+        b_.warn_once("gltf-points",
+                     path_ + ": " + p + ": points and lines are not rendered; skipped");
         continue;
       }
       auto pos_it = prim.attributes.find("POSITION");
@@ -541,6 +567,9 @@ class GltfLoader {
       std::vector<double> pos = read_accessor(pos_it->second, p + "/attributes/POSITION",
                                               TINYGLTF_TYPE_VEC3, kAnyComponent, "POSITION");
       const size_t nv = pos.size() / 3;
+      // A small file can name one big accessor from many primitives: counted
+      // per use, before the other attributes are decoded.
+      b_.count_vertices(nv, path_ + ": " + p + "/attributes/POSITION");
       int comps = 0;
       std::vector<double> n =
           attribute(prim.attributes, "NORMAL", p, TINYGLTF_TYPE_VEC3, nv, comps);
@@ -828,9 +857,11 @@ class GltfLoader {
     const bool external = !img.uri.empty() && img.uri.rfind("data:", 0) != 0;
     if (external) {
       tex.file = resolve_relative(path_, percent_decoded(img.uri));
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(tex.file, ec))
-        fail(ip + "/uri", "image '" + tex.file + "' does not exist");
+      try {
+        b_.check_input(tex.file);
+      } catch (const InputError& e) {
+        fail(ip + "/uri", std::string("image: ") + e.what());
+      }
     } else {
       if (img.image.empty()) fail(ip, "image has no data");
       tex.file = path_ + "#images/" + std::to_string(t.source);

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 namespace whitted {
@@ -23,14 +24,19 @@ using Ptr = std::string;
 
 class JsonSceneLoader {
  public:
-  JsonSceneLoader(SceneBuilder& b, const std::string& path, std::vector<std::string>& stack)
-      : b_(b), r_(path), path_(path), stack_(stack) {}
+  JsonSceneLoader(SceneBuilder& b, const std::string& path, JsonIncludes& includes)
+      : b_(b), r_(path), path_(path), includes_(includes), stack_(includes.stack) {}
 
   void load(const DMat4& xf, bool top_level) {
-    const std::string text = read_file(path_);
-    if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-      throw InputError(path_ + ": empty file (expected a JSON scene object)");
-    const Json doc = r_.parse(text);
+    std::shared_ptr<const Json>& cached = includes_.docs[path_];
+    if (!cached) {
+      const std::string text = b_.read_input(path_);
+      if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+        throw InputError(path_ + ": empty file (expected a JSON scene object)");
+      cached = std::make_shared<const Json>(r_.parse(text));
+    }
+    const std::shared_ptr<const Json> keep = cached;  // the map may rehash below
+    const Json& doc = *keep;
     r_.expect_object(doc, "", {"camera", "image", "render", "materials", "lights", "objects"});
     if (top_level) {
       const Json* cam = JsonReader::find(doc, "camera");
@@ -48,6 +54,7 @@ class JsonSceneLoader {
   SceneBuilder& b_;
   JsonReader r_;
   std::string path_;
+  JsonIncludes& includes_;
   std::vector<std::string>& stack_;
   std::map<std::string, uint32_t> material_ids_;
 
@@ -154,9 +161,7 @@ class JsonSceneLoader {
     }
     const Ptr fp = j.is_object() ? p + "/file" : p;
     const std::string name = resolve_relative(path_, r_.string(*file, fp));
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(name, ec))
-      r_.fail(fp, "environment image '" + name + "' does not exist");
+    require_file(name, fp);
     env.texture = static_cast<int32_t>(b_.add_texture(environment_texture(name, path_ + " " + p)));
   }
 
@@ -248,9 +253,7 @@ class JsonSceneLoader {
     }
     const std::string name = r_.string(*file, j.is_object() ? p + "/file" : p);
     t.file = resolve_relative(path_, name);
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(t.file, ec))
-      r_.fail(j.is_object() ? p + "/file" : p, "texture '" + t.file + "' does not exist");
+    require_file(t.file, j.is_object() ? p + "/file" : p);
     return b_.add_texture(std::move(t));
   }
 
@@ -266,8 +269,11 @@ class JsonSceneLoader {
       t.checker_a = r_.color_or_number((*c)[0], p + "/colors/0");
       t.checker_b = r_.color_or_number((*c)[1], p + "/colors/1");
     }
-    if (const Json* v = JsonReader::find(j, "size"))
+    if (const Json* v = JsonReader::find(j, "size")) {
       t.checker_size = static_cast<float>(r_.positive(*v, p + "/size"));
+      if (!(t.checker_size >= std::numeric_limits<float>::min()) || !std::isfinite(t.checker_size))
+        r_.fail(p + "/size", "expected a size a float can hold (1.2e-38 to 3.4e38)");
+    }
     if (const Json* v = JsonReader::find(j, "space")) {
       std::string sp = r_.string(*v, p + "/space");
       if (sp == "world")
@@ -651,12 +657,15 @@ class JsonSceneLoader {
   /// A referenced file that is missing is this scene's error, at its pointer
   /// (the loaders would name only the missing file).
   void require_file(const std::string& resolved, const Ptr& p) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(resolved, ec))
-      r_.fail(p,
-              "cannot open '" + resolved + "' (" +
-                  (std::filesystem::exists(resolved, ec) ? "not a regular file" : "no such file") +
-                  ")");
+    try {
+      b_.check_input(resolved);
+    } catch (const InputError& e) {
+      // "NAME: no such file" -> "cannot open 'NAME' (no such file)"
+      std::string why = e.what();
+      if (why.compare(0, resolved.size() + 2, resolved + ": ") == 0)
+        why = why.substr(resolved.size() + 2);
+      r_.fail(p, "cannot open '" + resolved.substr(0, resolved.find('\0')) + "' (" + why + ")");
+    }
   }
 
   void include(const Json& o, const Ptr& p, const DMat4& parent) {
@@ -665,11 +674,15 @@ class JsonSceneLoader {
     if (!file) r_.fail(p, "missing required key 'file'");
     const std::string resolved = resolve_relative(path_, r_.string(*file, p + "/file"));
     const DMat4 xf = transform(o, p, parent);
-    require_file(resolved, p + "/file");
+    b_.count_instances(1, path_ + ": " + p);
     const std::string ext = file_extension(resolved);
-    std::error_code ec;
-    std::string canonical = std::filesystem::weakly_canonical(resolved, ec).string();
-    if (ec) canonical = resolved;
+    std::string& canonical = includes_.canonical[resolved];
+    if (canonical.empty()) {
+      require_file(resolved, p + "/file");
+      std::error_code ec;
+      canonical = std::filesystem::weakly_canonical(resolved, ec).string();
+      if (ec) canonical = resolved;
+    }
     if (std::find(stack_.begin(), stack_.end(), canonical) != stack_.end())
       r_.fail(p + "/file", "include cycle: '" + resolved + "' is already being loaded");
     const int64_t max_nesting = b_.limits().include_depth;
@@ -678,7 +691,7 @@ class JsonSceneLoader {
                                " (the limit include-depth; raise it with --limit include-depth=N)");
     if (ext == ".json") {
       stack_.push_back(canonical);
-      JsonSceneLoader(b_, resolved, stack_).load(xf, false);
+      JsonSceneLoader(b_, resolved, includes_).load(xf, false);
       stack_.pop_back();
     } else if (ext == ".obj") {
       load_obj_mesh(b_, resolved, xf, std::nullopt);
@@ -700,12 +713,12 @@ class JsonSceneLoader {
 }  // namespace
 
 void load_json_scene(SceneBuilder& builder, const std::string& path, const DMat4& xf,
-                     std::vector<std::string>& include_stack) {
+                     JsonIncludes& includes) {
   std::error_code ec;
   std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
-  include_stack.push_back(ec ? path : canonical);
-  JsonSceneLoader(builder, path, include_stack).load(xf, include_stack.size() == 1);
-  include_stack.pop_back();
+  includes.stack.push_back(ec ? path : canonical);
+  JsonSceneLoader(builder, path, includes).load(xf, includes.stack.size() == 1);
+  includes.stack.pop_back();
 }
 
 }  // namespace whitted

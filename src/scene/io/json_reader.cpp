@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <unordered_set>
+#include <vector>
 
 namespace whitted {
 
@@ -53,9 +55,71 @@ std::string line_column(const std::string& text, size_t byte) {
 
 }  // namespace
 
+/// The JSON pointer of the value being parsed, kept from the parser's events,
+/// so that a duplicate key (which nlohmann::json resolves silently to the last
+/// value: a second "objects": [] would drop the scene) is an error at its place.
+class DuplicateKeyCheck {
+ public:
+  struct Duplicate {
+    std::string pointer, key;
+  };
+  bool operator()(int, Json::parse_event_t event, Json& parsed) {
+    using E = Json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        frames_.push_back({event == E::array_start, 0, {}, {}});
+        break;
+      case E::object_end:
+      case E::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        element_done();
+        break;
+      case E::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) throw Duplicate{pointer(), f.key};
+        break;
+      }
+      case E::value:
+        element_done();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    size_t index;
+    std::unordered_set<std::string> keys;
+    std::string key;
+  };
+  void element_done() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string pointer() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      out += '/';
+      if (f.array) {
+        out += std::to_string(f.index);
+        continue;
+      }
+      for (char c : f.key) out += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
+    }
+    return out;
+  }
+  std::vector<Frame> frames_;
+};
+
 Json JsonReader::parse(const std::string& text) const {
   try {
-    return Json::parse(text);
+    return Json::parse(text, DuplicateKeyCheck());
+  } catch (const DuplicateKeyCheck::Duplicate& d) {
+    fail(d.pointer, "duplicate key '" + d.key +
+                        "' (a key may appear once in an object; JSON parsers disagree on "
+                        "which value wins)");
   } catch (const Json::parse_error& e) {
     std::string msg = e.what();
     if (auto p = msg.find(": syntax error"); p != std::string::npos)
@@ -161,15 +225,24 @@ DVec3 JsonReader::vec3(const Json& j, const std::string& ptr) const {
   return {number(j[0], child(ptr, 0)), number(j[1], child(ptr, 1)), number(j[2], child(ptr, 2))};
 }
 
+/// Colours are stored as float: a component beyond the float range would
+/// become infinity and every pixel it touches NaN.
+float JsonReader::colour_component(const Json& j, const std::string& ptr) const {
+  const double v = non_negative(j, ptr);
+  if (v > 3.4028234663852886e38)
+    fail(ptr, "expected a colour component a float can hold (at most 3.4e38), got " + describe(j));
+  return static_cast<float>(v);
+}
+
 Color JsonReader::color(const Json& j, const std::string& ptr) const {
   if (!j.is_array() || j.size() != 3)
     fail(ptr, "expected an RGB array of 3 numbers, got " + describe(j));
-  return Color(non_negative(j[0], child(ptr, 0)), non_negative(j[1], child(ptr, 1)),
-               non_negative(j[2], child(ptr, 2)));
+  return Color(colour_component(j[0], child(ptr, 0)), colour_component(j[1], child(ptr, 1)),
+               colour_component(j[2], child(ptr, 2)));
 }
 
 Color JsonReader::color_or_number(const Json& j, const std::string& ptr) const {
-  if (j.is_number()) return Color(static_cast<float>(non_negative(j, ptr)));
+  if (j.is_number()) return Color(colour_component(j, ptr));
   return color(j, ptr);
 }
 

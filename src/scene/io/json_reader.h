@@ -44,6 +44,7 @@ class JsonReader {
   std::string string(const Json& j, const std::string& ptr) const;
   DVec3 vec3(const Json& j, const std::string& ptr) const;
   /// A non-negative RGB triple.
+  float colour_component(const Json& j, const std::string& ptr) const;
   Color color(const Json& j, const std::string& ptr) const;
   /// A non-negative number (grey) or RGB triple.
   Color color_or_number(const Json& j, const std::string& ptr) const;

@@ -1,5 +1,7 @@
 #include "scene/io/load.h"
 
+#include "core/input_file.h"
+
 #include "scene/io/gltf_loader.h"
 #include "scene/io/json_loader.h"
 #include "scene/io/nff_loader.h"
@@ -13,19 +15,8 @@
 
 namespace whitted {
 
-std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path + ": is a directory, not a file");
-  // A device or pipe (/dev/zero, /dev/stdin) could be read forever.
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw InputError(path + ": not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read error");
-  return ss.str();
+std::string read_file(const std::string& path, uint64_t max_bytes) {
+  return read_input_file(path, max_bytes);
 }
 
 std::string file_extension(const std::string& path) {
@@ -63,9 +54,7 @@ std::string percent_decoded(const std::string& uri) {
 
 Scene load_scene(const std::string& path, const LoadOptions& options) {
   const std::string ext = file_extension(path);
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw InputError(path + ": not a regular file");
+  check_input_file(path, options.limits.file_bytes());
   SceneBuilder builder(path, options.limits);
   if (!options.camera.empty() && ext != ".gltf" && ext != ".glb")
     throw InputError(path + ": --camera selects among glTF cameras; this file has one camera");
@@ -77,8 +66,8 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
     return builder.finish();
   }
   if (ext == ".json") {
-    std::vector<std::string> stack;
-    load_json_scene(builder, path, DMat4(1.0), stack);
+    JsonIncludes includes;
+    load_json_scene(builder, path, DMat4(1.0), includes);
     return builder.finish();
   }
   if (ext == ".nff") {

@@ -21,8 +21,8 @@ struct LoadOptions {
 /// Throws InputError (naming the file) for a missing, unreadable or invalid file.
 Scene load_scene(const std::string& path, const LoadOptions& options = {});
 
-/// Reads a whole file, or throws InputError naming it.
-std::string read_file(const std::string& path);
+/// Reads a whole regular file of at most `max_bytes`, or throws InputError naming it.
+std::string read_file(const std::string& path, uint64_t max_bytes = UINT64_MAX);
 
 /// Lower-case extension with the dot (".json").
 std::string file_extension(const std::string& path);

@@ -144,7 +144,7 @@ std::vector<glm::uvec3> triangulate_polygon(const std::vector<DVec3>& poly) {
 }
 
 void load_nff(SceneBuilder& b, const std::string& path, const DMat4& xf, bool top_level) {
-  const std::string text = read_file(path);
+  const std::string text = b.read_input(path);
   Tokens in(path, text);
   if (in.done()) throw InputError(path + ": empty file (expected an NFF scene)");
   std::vector<LightSpec> lights;

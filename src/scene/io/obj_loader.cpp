@@ -24,23 +24,31 @@ Color to_color(const tinyobj::real_t c[3]) {
                static_cast<float>(std::max(0.0, static_cast<double>(c[2]))));
 }
 
+/// An istream over bytes already read (tinyobjloader reads streams), without a copy.
+class MemoryStream : private std::streambuf, public std::istream {
+ public:
+  explicit MemoryStream(std::string& bytes) : std::istream(static_cast<std::streambuf*>(this)) {
+    setg(bytes.data(), bytes.data(), bytes.data() + bytes.size());
+  }
+};
+
 /// MTL to the Whitted model: illum 3 and up reflect Ks, 4, 6 and 7 also refract.
 /// tinyobjloader's MaterialFileReader, except that only a regular file is
 /// opened: an `mtllib` naming a device (../dev/zero) would be read forever.
 class RegularMtlReader : public tinyobj::MaterialReader {
  public:
-  explicit RegularMtlReader(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  RegularMtlReader(std::filesystem::path dir, SceneBuilder& b) : dir_(std::move(dir)), b_(b) {}
   bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                   std::map<std::string, int>* names, std::string* warning,
                   std::string* error) override {
-    const std::filesystem::path file = dir_ / name;
+    const std::string file = (dir_ / name).string();
     std::error_code ec;
-    std::ifstream in;
-    if (std::filesystem::is_regular_file(file, ec)) in.open(file);
-    if (!in.is_open()) {
-      missing.push_back(file.string());
+    if (!std::filesystem::is_regular_file(file, ec) || file.find('\0') != std::string::npos) {
+      missing.push_back(file);
       return false;
     }
+    std::string text = b_.read_input(file);  // a file beyond file-mb is an error
+    MemoryStream in(text);
     tinyobj::LoadMtl(names, materials, &in, warning, error);
     return true;
   }
@@ -49,6 +57,7 @@ class RegularMtlReader : public tinyobj::MaterialReader {
 
  private:
   std::filesystem::path dir_;
+  SceneBuilder& b_;
 };
 
 Material from_mtl(const tinyobj::material_t& m) {
@@ -76,10 +85,25 @@ Material from_mtl(const tinyobj::material_t& m) {
 
 /// tinyobjloader reads "nan", "inf" or "1e999" in a vertex as 0 or infinity
 /// without a word; check every number of the v, vn and vt lines first, with a line number.
-void check_vertex_numbers(const std::string& path) {
+/// Face, line and point indices must fit 32 bits: tinyobjloader's parser
+/// wraps 4294967299 to 3 silently.
+void check_indices(const std::string& path, size_t number, const char* k, const char* eol) {
+  while (k < eol) {
+    if (*k < '0' || *k > '9') {
+      ++k;
+      continue;
+    }
+    const char* t = k;
+    while (k < eol && *k >= '0' && *k <= '9') ++k;
+    if (k - t > 10 || (k - t == 10 && std::string_view(t, 10) > "2147483647"))
+      throw InputError(path + ":" + std::to_string(number) + ": index '" + std::string(t, k) +
+                       "' does not fit 32 bits (at most 2147483647)");
+  }
+}
+
+void check_numbers(const std::string& path, const std::string& text) {
   // One pass over the bytes (a stream and a string per token took 0.4 s on a
   // 1M-triangle file, longer than tinyobjloader's own parse).
-  const std::string text = read_file(path);
   const char* p = text.data();
   const char* const end = p + text.size();
   auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
@@ -89,10 +113,14 @@ void check_vertex_numbers(const std::string& path) {
     const char* q = p;
     p = eol + 1;
     while (q < eol && blank(*q)) ++q;
-    if (q == eol || *q != 'v') continue;
+    if (q == eol || (*q != 'v' && *q != 'f' && *q != 'l' && *q != 'p')) continue;
     const char* k = q;
     while (k < eol && !blank(*k)) ++k;
     const std::string_view keyword(q, static_cast<size_t>(k - q));
+    if (keyword == "f" || keyword == "l" || keyword == "p") {
+      check_indices(path, number, k, eol);
+      continue;
+    }
     if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
     for (;;) {
       while (k < eol && blank(*k)) ++k;
@@ -176,16 +204,15 @@ bool add_mtl_textures(SceneBuilder& builder, const tinyobj::material_t& m, const
 
 void load_obj_mesh(SceneBuilder& builder, const std::string& path, const DMat4& xf,
                    std::optional<uint32_t> material) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot open file");
-  check_vertex_numbers(path);
+  std::string text = builder.read_input(path);
+  check_numbers(path, text);
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
   std::string warning, error;
   {
-    std::ifstream in(path);
-    RegularMtlReader mtl(std::filesystem::path(path).parent_path());
+    MemoryStream in(text);
+    RegularMtlReader mtl(std::filesystem::path(path).parent_path(), builder);
     // Polygons are triangulated here (ear clipping), not by tinyobjloader's fan.
     if (!in || !tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &in, &mtl,
                                  /*triangulate=*/false, /*default_vcols_fallback=*/false)) {

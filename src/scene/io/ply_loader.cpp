@@ -150,7 +150,7 @@ class Body {
 
 void load_ply_mesh(SceneBuilder& builder, const std::string& path, const DMat4& xf,
                    std::optional<uint32_t> material) {
-  const std::string data = read_file(path);
+  const std::string data = builder.read_input(path);
   // ---- header
   size_t pos = 0, line_no = 0;
   auto next_line = [&](std::string& line) {
