@@ -74,3 +74,17 @@ foreach(case ${regress_cases})
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(render.${name} PROPERTIES LABELS render)
 endforeach()
+
+# The red-team suite (tests/hostile): every hostile case under a 1 GiB
+# address-space cap and a 10 s timeout; a sanitizer build reserves terabytes of
+# shadow memory and runs slower, so there the cap is off and the time longer.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+if(WHITTED_SANITIZE)
+  set(hostile_options --no-memory-cap --timeout 60)
+else()
+  set(hostile_options)
+endif()
+add_test(NAME hostile
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/hostile/hostile.py
+                 --whitted $<TARGET_FILE:whitted> ${hostile_options})
+set_tests_properties(hostile PROPERTIES TIMEOUT 900)

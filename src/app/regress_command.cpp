@@ -1,5 +1,6 @@
 #include "app/regress_command.h"
 
+#include "app/interrupt.h"
 #include "app/stats_json.h"
 #include "core/error.h"
 #include "image/heatmap.h"
@@ -13,9 +14,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -43,6 +46,11 @@ CLI::App* add_regress_command(CLI::App& app, RegressArgs& a) {
                   "Where new renders, previews and logs go (default: regress-out)");
   cmd->add_option("--renderer", a.renderer,
                   "The whitted binary to render with (default: this one)");
+  cmd->add_option("--timeout", a.timeout_s,
+                  "Seconds a render may take before it is killed and its scene fails "
+                  "(0: no limit)")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
   return cmd;
 }
 
@@ -87,12 +95,18 @@ struct Job {
   pid_t pid = -1;
   int status = 0;
   bool spawned = false;
+  bool timed_out = false;
+  int group_slot = -1;  ///< in the interrupt handler's list of child groups
 };
 
 /// Runs every job as a child process, `parallel` at once, stdout and stderr
-/// into its log; each job's wait status is recorded.
-void run_jobs(std::vector<Job>& jobs, int parallel) {
+/// into its log; each job's wait status is recorded. Each child leads its own
+/// process group, registered with the interrupt handler, so that a timeout or
+/// an interrupted regress stops the render and anything it started.
+void run_jobs(std::vector<Job>& jobs, int parallel, double timeout_s) {
+  using clock = std::chrono::steady_clock;
   std::map<pid_t, size_t> running;
+  std::map<pid_t, clock::time_point> deadline;
   size_t next = 0;
   while (next < jobs.size() || !running.empty()) {
     while (next < jobs.size() && static_cast<int>(running.size()) < parallel) {
@@ -102,14 +116,23 @@ void run_jobs(std::vector<Job>& jobs, int parallel) {
       posix_spawn_file_actions_addopen(&actions, 1, j.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
                                        0644);
       posix_spawn_file_actions_adddup2(&actions, 1, 2);
+      posix_spawnattr_t attr;
+      posix_spawnattr_init(&attr);
+      posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+      posix_spawnattr_setpgroup(&attr, 0);
       std::vector<char*> argv;
       for (std::string& a : j.argv) argv.push_back(a.data());
       argv.push_back(nullptr);
-      const int rc = posix_spawnp(&j.pid, argv[0], &actions, nullptr, argv.data(), environ);
+      const int rc = posix_spawnp(&j.pid, argv[0], &actions, &attr, argv.data(), environ);
       posix_spawn_file_actions_destroy(&actions);
+      posix_spawnattr_destroy(&attr);
       if (rc == 0) {
         j.spawned = true;
+        j.group_slot = register_child_group(j.pid);
         running[j.pid] = next;
+        if (timeout_s > 0)
+          deadline[j.pid] = clock::now() + std::chrono::duration_cast<clock::duration>(
+                                               std::chrono::duration<double>(timeout_s));
       } else {
         std::ofstream(j.log) << "cannot start " << argv[0] << ": " << std::strerror(rc) << "\n";
       }
@@ -117,11 +140,32 @@ void run_jobs(std::vector<Job>& jobs, int parallel) {
     }
     if (running.empty()) continue;
     int status = 0;
-    const pid_t done = waitpid(-1, &status, 0);
+    pid_t done;
+    if (timeout_s > 0) {
+      // Poll so that deadlines are seen; 10 ms is nothing next to a render.
+      done = waitpid(-1, &status, WNOHANG);
+      if (done == 0) {
+        const auto now = clock::now();
+        for (auto& [pid, when] : deadline)
+          if (now >= when && !jobs[running[pid]].timed_out) {
+            jobs[running[pid]].timed_out = true;
+            kill(-pid, SIGKILL);
+          }
+        const timespec pause{0, 10'000'000};
+        nanosleep(&pause, nullptr);
+        continue;
+      }
+    } else {
+      done = waitpid(-1, &status, 0);
+    }
     if (done < 0) break;
     const auto it = running.find(done);
     if (it == running.end()) continue;
-    jobs[it->second].status = status;
+    Job& j = jobs[it->second];
+    j.status = status;
+    kill(-done, SIGKILL);  // anything the render left running in its group
+    release_child_group(j.group_slot);
+    deadline.erase(done);
     running.erase(it);
   }
 }
@@ -188,7 +232,7 @@ int run_regress(const RegressArgs& given) {
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
-  run_jobs(jobs, args.jobs);
+  run_jobs(jobs, args.jobs, args.timeout_s);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -208,8 +252,14 @@ int run_regress(const RegressArgs& given) {
 
     auto render_failed = [&](const Job& j, const std::string& what) {
       const std::string log = tail(read_text(j.log));
-      if (!j.spawned || WIFSIGNALED(j.status) ||
-          (WIFEXITED(j.status) && WEXITSTATUS(j.status) == 1)) {
+      if (j.timed_out) {
+        r.status = RegressStatus::kCrash;
+        char buf[96];
+        std::snprintf(buf, sizeof buf, " timed out after %g s (--timeout) and was killed",
+                      args.timeout_s);
+        r.detail = what + buf;
+      } else if (!j.spawned || WIFSIGNALED(j.status) ||
+                 (WIFEXITED(j.status) && WEXITSTATUS(j.status) == 1)) {
         r.status = RegressStatus::kCrash;
         r.detail = what + (WIFSIGNALED(j.status)
                                ? std::string(" killed by signal ") + strsignal(WTERMSIG(j.status))
@@ -225,111 +275,118 @@ int run_regress(const RegressArgs& given) {
                          fs::exists(r.new_image);
     if (!main_ok) {
       render_failed(main, "render");
-    } else {
-      const ImageData fresh = read_image(r.new_image);
-      const ImageData now = with_pixels(fresh, round_to_half(fresh.pixels));
-      r.new_png = (out / "previews" / (c.name + ".new.png")).string();
-      write_preview(r.new_png, now);
-      const nlohmann::json new_stats = nlohmann::json::parse(
-          read_text((out / "new" / (c.name + ".stats.json")).string()), nullptr, false);
-      const std::string ref_stats_path = (refs / (c.name + ".stats.json")).string();
-      if (args.update) {
-        // Only what should not change between runs: no timings.
-        nlohmann::json kept = nlohmann::json::object();
-        for (const char* key : {"scene", "image", "spp", "max_depth", "lights", "accel",
-                                "primitives", "plan", "rays", "hits", "deepest_depth"})
-          if (new_stats.is_object() && new_stats.contains(key)) kept[key] = new_stats[key];
-        const std::string stats_text = kept.dump(2) + "\n";
-        // An unchanged reference is left alone (its file would differ only in DateTime).
-        bool same = fs::exists(r.ref_image) && fs::exists(ref_stats_path) &&
-                    read_text(ref_stats_path) == stats_text;
-        if (same) {
-          const ImageData old = read_image(r.ref_image);
-          same = old.width == now.width && old.height == now.height &&
-                 old.channels == now.channels && old.pixels == now.pixels;
-        }
-        if (same) {
-          r.status = RegressStatus::kPassed;
-          r.detail = "reference unchanged (--update)";
+    } else
+      try {
+        const ImageData fresh = read_image(r.new_image);
+        const ImageData now = with_pixels(fresh, round_to_half(fresh.pixels));
+        r.new_png = (out / "previews" / (c.name + ".new.png")).string();
+        write_preview(r.new_png, now);
+        const nlohmann::json new_stats = nlohmann::json::parse(
+            read_text((out / "new" / (c.name + ".stats.json")).string()), nullptr, false);
+        const std::string ref_stats_path = (refs / (c.name + ".stats.json")).string();
+        if (args.update) {
+          // Only what should not change between runs: no timings.
+          nlohmann::json kept = nlohmann::json::object();
+          for (const char* key : {"scene", "image", "spp", "max_depth", "lights", "accel",
+                                  "primitives", "plan", "rays", "hits", "deepest_depth"})
+            if (new_stats.is_object() && new_stats.contains(key)) kept[key] = new_stats[key];
+          const std::string stats_text = kept.dump(2) + "\n";
+          // An unchanged reference is left alone (its file would differ only in DateTime).
+          bool same = fs::exists(r.ref_image) && fs::exists(ref_stats_path) &&
+                      read_text(ref_stats_path) == stats_text;
+          if (same) {
+            const ImageData old = read_image(r.ref_image);
+            same = old.width == now.width && old.height == now.height &&
+                   old.channels == now.channels && old.pixels == now.pixels;
+          }
+          if (same) {
+            r.status = RegressStatus::kPassed;
+            r.detail = "reference unchanged (--update)";
+          } else {
+            fs::create_directories(refs);
+            write_raw_image(r.ref_image, now.width, now.height, now.channels, now.pixels,
+                            now.channel_names, /*half=*/true);
+            write_text_file(ref_stats_path, stats_text);
+            r.status = RegressStatus::kUpdated;
+            r.detail = "reference rewritten (--update)";
+          }
+        } else if (!fs::exists(r.ref_image)) {
+          r.status = RegressStatus::kNoReference;
+          r.detail = "no reference " + r.ref_image + "; create it with --update";
         } else {
-          fs::create_directories(refs);
-          write_raw_image(r.ref_image, now.width, now.height, now.channels, now.pixels,
-                          now.channel_names, /*half=*/true);
-          write_text_file(ref_stats_path, stats_text);
-          r.status = RegressStatus::kUpdated;
-          r.detail = "reference rewritten (--update)";
+          const ImageData ref = read_image(r.ref_image);
+          r.diff = diff_images(ref, now, c.thresholds);
+          r.diff_command = quoted({"whitted", "diff", r.ref_image, r.new_image, "--fail",
+                                   std::to_string(c.thresholds.fail), "--failpercent",
+                                   std::to_string(c.thresholds.fail_percent)});
+          r.ref_png = (out / "previews" / (c.name + ".ref.png")).string();
+          write_preview(r.ref_png, ref);
+          if (r.diff.status == DiffStatus::kSizeMismatch) {
+            r.status = RegressStatus::kFailed;
+            r.detail = r.diff.message;
+          } else {
+            r.diff_png = (out / "previews" / (c.name + ".diff.png")).string();
+            ImageData rgb_ref = with_pixels(ref, linear_rgb(ref));
+            ImageData rgb_now = with_pixels(now, linear_rgb(now));
+            rgb_ref.channels = rgb_now.channels = 3;
+            write_raw_image(r.diff_png, ref.width, ref.height, 3,
+                            difference_image(rgb_ref, rgb_now, true, 16.f), {"R", "G", "B"});
+            r.heatmap_png = (out / "previews" / (c.name + ".flip.png")).string();
+            write_image(r.heatmap_png, error_heatmap(r.diff.flip.error, ref.width, ref.height),
+                        ImageMetadata{});
+            const bool failed = r.diff.status == DiffStatus::kFail;
+            r.status = failed ? RegressStatus::kFailed : RegressStatus::kPassed;
+            char buf[256];
+            std::snprintf(
+                buf, sizeof buf, "%s: max error %.4g @ (%d, %d), %llu pixels (%.3g%%) over %g",
+                status_word(r.diff.status), r.diff.max_error, r.diff.max_x, r.diff.max_y,
+                static_cast<unsigned long long>(r.diff.nfail),
+                r.diff.pixels ? 100.0 * double(r.diff.nfail) / double(r.diff.pixels) : 0.0,
+                c.thresholds.fail);
+            r.detail = buf;
+          }
+          if (fs::exists(ref_stats_path)) {
+            const nlohmann::json ref_stats =
+                nlohmann::json::parse(read_text(ref_stats_path), nullptr, false);
+            r.why = explain_stats(ref_stats, new_stats);
+            if (r.why.empty() && r.diff.max_error > 0.0)
+              r.why.push_back(
+                  "same ray and hit counts as the reference: the change is in shading (materials, "
+                  "lights, textures), not in what the rays hit");
+          }
         }
-      } else if (!fs::exists(r.ref_image)) {
-        r.status = RegressStatus::kNoReference;
-        r.detail = "no reference " + r.ref_image + "; create it with --update";
-      } else {
-        const ImageData ref = read_image(r.ref_image);
-        r.diff = diff_images(ref, now, c.thresholds);
-        r.diff_command = quoted({"whitted", "diff", r.ref_image, r.new_image, "--fail",
-                                 std::to_string(c.thresholds.fail), "--failpercent",
-                                 std::to_string(c.thresholds.fail_percent)});
-        r.ref_png = (out / "previews" / (c.name + ".ref.png")).string();
-        write_preview(r.ref_png, ref);
-        if (r.diff.status == DiffStatus::kSizeMismatch) {
-          r.status = RegressStatus::kFailed;
-          r.detail = r.diff.message;
-        } else {
-          r.diff_png = (out / "previews" / (c.name + ".diff.png")).string();
-          ImageData rgb_ref = with_pixels(ref, linear_rgb(ref));
-          ImageData rgb_now = with_pixels(now, linear_rgb(now));
-          rgb_ref.channels = rgb_now.channels = 3;
-          write_raw_image(r.diff_png, ref.width, ref.height, 3,
-                          difference_image(rgb_ref, rgb_now, true, 16.f), {"R", "G", "B"});
-          r.heatmap_png = (out / "previews" / (c.name + ".flip.png")).string();
-          write_image(r.heatmap_png, error_heatmap(r.diff.flip.error, ref.width, ref.height),
-                      ImageMetadata{});
-          const bool failed = r.diff.status == DiffStatus::kFail;
-          r.status = failed ? RegressStatus::kFailed : RegressStatus::kPassed;
-          char buf[256];
-          std::snprintf(buf, sizeof buf,
-                        "%s: max error %.4g @ (%d, %d), %llu pixels (%.3g%%) over %g",
-                        status_word(r.diff.status), r.diff.max_error, r.diff.max_x, r.diff.max_y,
-                        static_cast<unsigned long long>(r.diff.nfail),
-                        r.diff.pixels ? 100.0 * double(r.diff.nfail) / double(r.diff.pixels) : 0.0,
-                        c.thresholds.fail);
-          r.detail = buf;
+        // Exact variants must reproduce the main render bit for bit.
+        for (size_t v = 0; v < c.exact_variants.size(); ++v) {
+          const Job& j = jobs[first_job[i] + 1 + v];
+          const std::string path =
+              (out / "new" / (c.name + ".exact-" + std::to_string(v + 1) + ".exr")).string();
+          const std::string label = "exact variant (" + c.exact_labels[v] + ")";
+          if (!(j.spawned && WIFEXITED(j.status) && WEXITSTATUS(j.status) == 0 &&
+                fs::exists(path))) {
+            render_failed(j, label);
+            break;
+          }
+          DiffThresholds exact;
+          exact.fail = 0.0;
+          exact.warn = 0.0;
+          const DiffReport d = diff_images(fresh, read_image(path), exact);
+          if (d.status != DiffStatus::kPass) {
+            r.status = RegressStatus::kFailed;
+            char buf[200];
+            std::snprintf(buf, sizeof buf,
+                          "; %s differs from the main render: max error %.4g, %llu pixels",
+                          label.c_str(), d.max_error, static_cast<unsigned long long>(d.nfail));
+            r.detail += buf;
+          } else {
+            r.why.push_back(label + ": identical");
+          }
         }
-        if (fs::exists(ref_stats_path)) {
-          const nlohmann::json ref_stats =
-              nlohmann::json::parse(read_text(ref_stats_path), nullptr, false);
-          r.why = explain_stats(ref_stats, new_stats);
-          if (r.why.empty() && r.diff.max_error > 0.0)
-            r.why.push_back(
-                "same ray and hit counts as the reference: the change is in shading (materials, "
-                "lights, textures), not in what the rays hit");
-        }
+      } catch (const std::runtime_error& e) {
+        // An unreadable or absurd reference (or render) fails this scene only;
+        // the rest of the suite runs and the report is written.
+        r.status = RegressStatus::kFailed;
+        r.detail = std::string("cannot compare: ") + e.what();
       }
-      // Exact variants must reproduce the main render bit for bit.
-      for (size_t v = 0; v < c.exact_variants.size(); ++v) {
-        const Job& j = jobs[first_job[i] + 1 + v];
-        const std::string path =
-            (out / "new" / (c.name + ".exact-" + std::to_string(v + 1) + ".exr")).string();
-        const std::string label = "exact variant (" + c.exact_labels[v] + ")";
-        if (!(j.spawned && WIFEXITED(j.status) && WEXITSTATUS(j.status) == 0 && fs::exists(path))) {
-          render_failed(j, label);
-          break;
-        }
-        DiffThresholds exact;
-        exact.fail = 0.0;
-        exact.warn = 0.0;
-        const DiffReport d = diff_images(fresh, read_image(path), exact);
-        if (d.status != DiffStatus::kPass) {
-          r.status = RegressStatus::kFailed;
-          char buf[200];
-          std::snprintf(buf, sizeof buf,
-                        "; %s differs from the main render: max error %.4g, %llu pixels",
-                        label.c_str(), d.max_error, static_cast<unsigned long long>(d.nfail));
-          r.detail += buf;
-        } else {
-          r.why.push_back(label + ": identical");
-        }
-      }
-    }
     r.seconds = seconds;
     const bool good = r.status == RegressStatus::kPassed || r.status == RegressStatus::kUpdated;
     std::printf("%s %s: %s\n",

@@ -17,6 +17,7 @@ struct RegressArgs {
   int jobs = 1;            ///< renders run at once (each a separate process)
   std::string output_dir;  ///< new renders, previews, diffs (default: regress-out)
   std::string renderer;    ///< the whitted binary to render with (default: this one)
+  double timeout_s = 0.0;  ///< per render; 0: none
 };
 
 CLI::App* add_regress_command(CLI::App& app, RegressArgs& args);

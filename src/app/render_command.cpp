@@ -353,7 +353,7 @@ RenderJob prepare_render(const RenderArgs& a) {
   if (a.height > 0) scene.image.height = a.height;
   if (a.spp > 0) scene.settings.spp = a.spp;
   scene.settings.max_texture_size = limits.texture_size;
-  scene.settings.max_rays_per_pixel = limits.rays_per_pixel;
+  scene.settings.max_rays_per_sample = limits.rays_per_sample;
   if (a.aa == "none") scene.settings.spp = 1;
   if (!a.error_color.empty()) {
     for (float c : a.error_color)
@@ -508,6 +508,14 @@ int run_render(const RenderArgs& a) {
     }
     return 128 + stop_signal;
   }
+  if (result.counters.samples_cut > 0)
+    std::fprintf(
+        stderr,
+        "warning: %llu camera sample(s) met the ray budget (the limit rays-per-sample=%lld "
+        "reflection and refraction rays); their deeper rays were cut (raise it with "
+        "--limit rays-per-sample=N, or set render.min_contribution)\n",
+        static_cast<unsigned long long>(result.counters.samples_cut),
+        static_cast<long long>(scene.settings.max_rays_per_sample));
   if (result.nonfinite_pixels > 0) {
     const Color e = scene.settings.error_color;
     std::fprintf(stderr,

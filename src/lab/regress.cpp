@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -139,31 +140,46 @@ std::vector<RegressCase> load_suite(const std::string& dir) {
     defaults = read_json(suite_file);
     check_keys(defaults, suite_file, false);
   }
-  // Cases: scene files, and sidecars naming a scene elsewhere.
-  std::set<std::string> names;
+  // Cases: scene files, and sidecars naming a scene elsewhere. Scene files that
+  // share a name without a sidecar (x.json and x.nff) are each a case, named
+  // with their extension, so none is silently left out.
+  std::set<std::string> sidecars;
+  std::map<std::string, std::vector<std::string>> scene_files;  // stem -> extensions
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     const std::string file = e.path().filename().string();
     if (file == "suite.json") continue;
     if (ends_with(file, ".regress.json")) {
-      names.insert(file.substr(0, file.size() - std::string(".regress.json").size()));
+      sidecars.insert(file.substr(0, file.size() - std::string(".regress.json").size()));
     } else if (kSceneExtensions.count(e.path().extension().string())) {
-      names.insert(e.path().stem().string());
+      scene_files[e.path().stem().string()].push_back(e.path().extension().string());
     }
   }
+  std::vector<std::pair<std::string, std::string>> named;  // case name, scene file or ""
+  for (const std::string& name : sidecars) named.emplace_back(name, "");
+  for (auto& [stem, exts] : scene_files) {
+    if (sidecars.count(stem)) continue;
+    std::sort(exts.begin(), exts.end());
+    for (const std::string& ext : exts)
+      named.emplace_back(exts.size() == 1 ? stem : stem + ext,
+                         (fs::path(dir) / (stem + ext)).string());
+  }
+  std::sort(named.begin(), named.end());
   std::vector<RegressCase> cases;
-  for (const std::string& name : names) {
+  for (const auto& [name, scene_file] : named) {
     RegressCase c;
     c.name = name;
     nlohmann::json side = nlohmann::json::object();
     const fs::path sidecar = fs::path(dir) / (name + ".regress.json");
-    if (fs::exists(sidecar)) {
+    if (scene_file.empty() && fs::exists(sidecar)) {
       c.sidecar = sidecar.string();
       side = read_json(c.sidecar);
       check_keys(side, c.sidecar, true);
     }
     const std::string where = c.sidecar.empty() ? suite_file : c.sidecar;
-    if (side.contains("scene")) {
+    if (!scene_file.empty()) {
+      c.scene = scene_file;
+    } else if (side.contains("scene")) {
       if (!side["scene"].is_string()) throw InputError(c.sidecar + ": /scene: expected a path");
       c.scene = (fs::path(dir) / side["scene"].get<std::string>()).lexically_normal().string();
     } else {

@@ -14,6 +14,7 @@ struct RayCounters {
   uint64_t camera_hits = 0;
   uint64_t shadow_cache_hits = 0;  ///< shadow rays answered by their light's last occluder
   int deepest = 0;                 ///< the largest depth any traced ray had (camera rays: 1)
+  uint64_t samples_cut = 0;        ///< camera samples whose ray tree met the ray budget
 
   void count(RayKind k) { ++rays[static_cast<size_t>(k)]; }
   void reached(int depth) { deepest = depth > deepest ? depth : deepest; }
@@ -27,6 +28,7 @@ struct RayCounters {
     for (size_t i = 0; i < rays.size(); ++i) rays[i] += o.rays[i];
     camera_hits += o.camera_hits;
     shadow_cache_hits += o.shadow_cache_hits;
+    samples_cut += o.samples_cut;
     reached(o.deepest);
     return *this;
   }

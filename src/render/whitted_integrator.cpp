@@ -187,10 +187,18 @@ Color WhittedIntegrator<kCount>::shade_camera(const Ray& ray, const Hit& hit, bo
                                               TraceContext& ctx) const {
   ctx.counters.count(RayKind::kCamera);
   ctx.counters.reached(1);
-  if (any_see_through_) return shade_layers(ray, hit, found, 1, Color(1.f), 0.f, {}, true, ctx);
-  if (!found) return miss(ray);
-  ++ctx.counters.camera_hits;
-  return shade(ray, hit, 1, Color(1.f), 0.f, MediumStack{}, ctx);
+  ctx.rays_left = scene_.settings.max_rays_per_sample;
+  ctx.over_budget = false;
+  Color c(0.f);
+  if (any_see_through_) {
+    c = shade_layers(ray, hit, found, 1, Color(1.f), 0.f, {}, true, ctx);
+  } else {
+    if (!found) return miss(ray);
+    ++ctx.counters.camera_hits;
+    c = shade(ray, hit, 1, Color(1.f), 0.f, MediumStack{}, ctx);
+  }
+  ctx.counters.samples_cut += ctx.over_budget;
+  return c;
 }
 
 template <bool kCount>
@@ -323,6 +331,11 @@ void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int d
   // Callers decide whether a ray is spawned at all (k > 0, or the SPD ray tree).
   const Color w = weight * k;
   if (max_component(w) < scene_.settings.min_contribution) return;
+  if (ctx.rays_left <= 0) {  // the sample's budget is spent: cut like a small contribution
+    ctx.over_budget = true;
+    return;
+  }
+  --ctx.rays_left;
   ctx.counters.count(kind);
   ctx.counters.reached(depth + 1);
   out += k * trace(Ray{origin, dir, spawn_tmin(), kInfinity}, depth + 1, w, travelled, media, ctx);

@@ -37,6 +37,9 @@ struct TraceContext {
   struct ShadowCache* shadow_cache = nullptr;
   /// Filled by the first surface a camera ray shades; null when no AOV asks.
   FirstHit* first_hit = nullptr;
+  /// The camera sample's remaining ray budget (RenderSettings::max_rays_per_sample).
+  int64_t rays_left = INT64_MAX;
+  bool over_budget = false;
 };
 
 /// POV-Ray's shadow cache: per light, the primitive that last occluded a shadow

@@ -5,6 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <cstring>
 
 namespace whitted {
 
@@ -144,6 +145,76 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
     hi_ = glm::max(hi_, mesh_hi);
     extend_object(object, mesh_lo, mesh_hi);
   }
+}
+
+void SceneBuilder::remove_duplicate_triangles() {
+  Geometry& g = scene_.geometry;
+  const size_t n = g.tri_indices.size();
+  if (n < 2) return;
+  // A triangle's corners from its smallest one on, winding kept: the same
+  // triangle however its corners were listed (and whatever vertices it names).
+  auto corners = [&](size_t t) {
+    std::array<DVec3, 3> c{positions_[g.tri_indices[t].x], positions_[g.tri_indices[t].y],
+                           positions_[g.tri_indices[t].z]};
+    auto less = [](const DVec3& a, const DVec3& b) {
+      return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+    };
+    const int first = less(c[1], c[0]) ? (less(c[2], c[1]) ? 2 : 1) : (less(c[2], c[0]) ? 2 : 0);
+    std::rotate(c.begin(), c.begin() + first, c.end());
+    return c;
+  };
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
+  for (size_t t = 0; t < n; ++t) {
+    const std::array<DVec3, 3> c = corners(t);
+    uint64_t h = 1469598103934665603ull ^ g.tri_material[t];
+    for (const DVec3& p : c)
+      for (int k = 0; k < 3; ++k) {
+        uint64_t bits;
+        const double v = p[k] == 0.0 ? 0.0 : p[k];  // -0 and +0 alike
+        std::memcpy(&bits, &v, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+        h ^= h >> 29;
+      }
+    keyed[t] = {h, static_cast<uint32_t>(t)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<char> drop(n, 0);
+  size_t dropped = 0;
+  for (size_t i = 0; i < n;) {
+    size_t j = i + 1;
+    while (j < n && keyed[j].first == keyed[i].first) ++j;
+    // Within a run of equal hashes (in file order), each triangle equal to an
+    // earlier kept one is left out: only the first of coincident copies can be
+    // hit (ties go to the lower id), so the image does not change.
+    for (size_t a = i; a < j; ++a) {
+      const uint32_t ta = keyed[a].second;
+      if (drop[ta]) continue;
+      const std::array<DVec3, 3> ca = corners(ta);
+      for (size_t b = a + 1; b < j; ++b) {
+        const uint32_t tb = keyed[b].second;
+        if (drop[tb] || g.tri_material[tb] != g.tri_material[ta] || corners(tb) != ca) continue;
+        drop[tb] = 1;
+        ++dropped;
+      }
+      if (j - i > 64) break;  // a huge run is one triangle copied: the first pass found them
+    }
+    i = j;
+  }
+  if (dropped == 0) return;
+  size_t out = 0;
+  for (size_t t = 0; t < n; ++t) {
+    if (drop[t]) continue;
+    g.tri_indices[out] = g.tri_indices[t];
+    g.tri_material[out] = g.tri_material[t];
+    g.tri_object[out] = g.tri_object[t];
+    ++out;
+  }
+  g.tri_indices.resize(out);
+  g.tri_material.resize(out);
+  g.tri_object.resize(out);
+  scene_.warnings.add(scene_.path + ": " + std::to_string(dropped) +
+                      " duplicate triangle(s) left out (the same corners and material as an "
+                      "earlier one, which alone can be hit)");
 }
 
 void SceneBuilder::check_ranges(DVec3 origin) {
@@ -300,6 +371,7 @@ Scene SceneBuilder::finish() {
   const DVec3 origin = floating_origin_ ? cam.eye : DVec3(0.0);
   scene_.origin = origin;
   check_ranges(origin);
+  remove_duplicate_triangles();
   for (const auto& [kind, w] : repeated_)
     scene_.warnings.add(w.count == 1
                             ? w.first

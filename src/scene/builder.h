@@ -116,6 +116,9 @@ class SceneBuilder {
   /// Objects and lights beyond the float range are errors; objects left out or
   /// too small to hit at their distance are warnings.
   void check_ranges(DVec3 origin);
+  /// Coincident copies of a triangle with its material: only the first can be
+  /// hit, and a million copies would make every ray visit a million leaves.
+  void remove_duplicate_triangles();
 
   Scene scene_;
   Limits limits_;

@@ -36,8 +36,8 @@ constexpr LimitInfo kLimits[] = {
     {"vertices", &Limits::vertices, (int64_t{1} << 31) - 1, "vertices decoded in one scene"},
     {"texture-size", &Limits::texture_size, int64_t{1} << 20,
      "texture width and height, each, in pixels"},
-    {"rays-per-pixel", &Limits::rays_per_pixel, int64_t{1} << 40,
-     "rays traced for one pixel, all samples and bounces"},
+    {"rays-per-sample", &Limits::rays_per_sample, int64_t{1} << 40,
+     "reflection and refraction rays spawned for one camera sample"},
 };
 
 int64_t physical_memory_bytes() {

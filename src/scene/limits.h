@@ -36,9 +36,11 @@ struct Limits {
   int64_t vertices = int64_t{1} << 23;
   /// Width and height of a texture, each.
   int64_t texture_size = 32768;
-  /// Rays traced for one pixel (all samples, all bounces): nested glass would
-  /// otherwise double the ray tree at every interface.
-  int64_t rays_per_pixel = int64_t{1} << 16;
+  /// Reflection and refraction rays spawned for one camera sample: nested glass
+  /// would otherwise double the ray tree at every interface (4096: a full
+  /// binary tree 12 deep). Per sample, not per pixel, so that more samples do
+  /// not mean a shallower tree for each.
+  int64_t rays_per_sample = 4096;
 
   uint64_t file_bytes() const { return static_cast<uint64_t>(file_mb) << 20; }
 

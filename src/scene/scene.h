@@ -17,9 +17,9 @@ struct RenderSettings {
   /// Largest texture width or height (the limit texture-size), checked from the
   /// image's header before it is decoded.
   int64_t max_texture_size = 32768;
-  /// Rays traced for one pixel, all samples and bounces (the limit
-  /// rays-per-pixel): beyond it a sample's remaining secondary rays are cut.
-  int64_t max_rays_per_pixel = int64_t{1} << 16;
+  /// Reflection and refraction rays one camera sample may spawn (the limit
+  /// rays-per-sample): nested glass doubles the ray tree at every interface.
+  int64_t max_rays_per_sample = 4096;
   int max_depth = 5;
   float min_contribution = 0.f;
   int spp = 1;

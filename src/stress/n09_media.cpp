@@ -101,6 +101,9 @@ Scene furnace_scene(const FurnaceCase& fc, const Placement& p, Numerics numerics
   scene.geometry.numerics = numerics;
   scene.settings.max_depth = depth;
   scene.settings.min_contribution = cutoff;
+  // The furnace measures the whole ray tree (the drop is measured against
+  // depth and cutoff alone), so no ray budget.
+  scene.settings.max_rays_per_sample = INT64_MAX;
   scene.settings.background = Color(1.f, 0.f, 0.f);
   scene.settings.ambient = Color(0.f, 1.f, 0.f);
   scene.image = size;

@@ -346,6 +346,7 @@ def markdown(cases: list[Case]) -> str:
 
 
 def main() -> int:
+    global TIMEOUT
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--whitted", help="the binary to attack")
     ap.add_argument("--filter", default="", help="run the cases whose name matches")
@@ -356,7 +357,14 @@ def main() -> int:
     )
     ap.add_argument("--markdown", action="store_true", help="print the table of cases")
     ap.add_argument("--jobs", type=int, default=2, help="cases at once (default 2)")
+    ap.add_argument(
+        "--timeout",
+        type=float,
+        default=TIMEOUT,
+        help=f"seconds per case (default {TIMEOUT:.0f}; sanitizer builds need more)",
+    )
     args = ap.parse_args()
+    TIMEOUT = args.timeout
 
     cases = [c for c in CASES if re.search(args.filter, c.name)]
     if args.list:

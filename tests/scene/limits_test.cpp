@@ -140,7 +140,7 @@ TEST(SpecialFiles, DevicesAndPipesAreNeverRead) {
   const std::string include = dir.write(
       "inc.json", "{" + kCamera + R"(, "objects": [{"type": "include", "file": "/dev/zero"}]})");
   EXPECT_NE(error_of(include, Limits{})
-                .find("/objects/0/file: cannot open '/dev/zero' (not a regular file)"),
+                .find("/objects/0/file: cannot open '/dev/zero' (not a regular file"),
             std::string::npos);
   const std::string obj =
       dir.write("m.obj", "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");

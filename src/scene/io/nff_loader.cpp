@@ -1,5 +1,7 @@
 #include "scene/io/nff_loader.h"
 
+#include "scene/polygon.h"
+
 #include "scene/io/load.h"
 #include "scene/shapes.h"
 
@@ -98,6 +100,11 @@ std::vector<glm::uvec3> triangulate_polygon(const std::vector<DVec3>& poly) {
   const size_t n = poly.size();
   if (n < 3) return out;
   if (n == 3) return {glm::uvec3(0, 1, 2)};
+  if (n > kMaxEarClipCorners) {  // ear clipping is quadratic: fan a huge polygon
+    for (size_t k = 1; k + 1 < n; ++k)
+      out.emplace_back(0, static_cast<uint32_t>(k), static_cast<uint32_t>(k + 1));
+    return out;
+  }
   // Project onto the plane most perpendicular to the normal (Newell's method).
   DVec3 normal(0.0);
   for (size_t i = 0; i < n; ++i) {
