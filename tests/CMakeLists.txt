@@ -14,6 +14,8 @@ add_executable(whitted_tests
   app/interrupt_test.cpp
   app/regress_test.cpp
   core/aabb_test.cpp
+  core/input_file_test.cpp
+  core/output_file_test.cpp
   geometry/quadric_test.cpp
   geometry/self_intersection_test.cpp
   geometry/sphere_test.cpp

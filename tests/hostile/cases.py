@@ -102,6 +102,7 @@ class Case:
     drained_starts: bytes = b""  # what the drained bytes must start with
     interrupt: int = 0  # signal sent once the binary has a handler for it
     interrupt_latency: float = 1.0  # seconds the binary may take to exit after it
+    interrupt_when: str = ""  # and once this path exists (a later stage of the run)
     check: Callable[[Path, Run], str] | None = None  # "" or what went wrong
 
     @property
@@ -1077,6 +1078,26 @@ CASES = [
             ("sigint", signal.SIGINT, 130),
         ]
     ],
+    Case(
+        "sigint-while-writing",
+        "SIGINT while the stats are written (to a FIFO nobody reads): out within 1 s",
+        {"s.json": scene(), "stats.fifo": Fifo()},
+        ["render", "s.json", "-o", "out.png", "--stats", "stats.fifo", "-q"],
+        130,
+        same_type=["stats.fifo"],
+        exists={"out.png": "png"},
+        interrupt=signal.SIGINT,
+        interrupt_when="out.png",
+    ),
+    Case(
+        "regress-sigterm",
+        "SIGTERM to regress while its render runs: the render dies with it",
+        {"suite/slow.json": scene(width=64, height=48, render={"spp": 65536})},
+        REGRESS,
+        143,
+        interrupt=signal.SIGTERM,
+        interrupt_when="out/logs/slow.log",
+    ),
     # regress and diff.
     Case(
         "regress-timeout",

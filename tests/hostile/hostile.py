@@ -193,7 +193,8 @@ def launch(case: Case, whitted: str, root: Path, memory_cap: bool):
     if case.interrupt:
         python = os.path.realpath(sys.executable)
         while proc.poll() is None and time.monotonic() - start < TIMEOUT:
-            if has_handler(proc.pid, case.interrupt, python):
+            ready = not case.interrupt_when or (root / case.interrupt_when).exists()
+            if ready and has_handler(proc.pid, case.interrupt, python):
                 sent = time.monotonic()
                 os.kill(proc.pid, case.interrupt)
                 break

@@ -86,6 +86,25 @@ class DiffPairs : public ::testing::Test {
   std::string ref, same, noise, hot, small;
 };
 
+TEST(Diff, ANanPixelFailsWhateverTheThresholds) {
+  // OpenImageIO 2.4's idiff passes an all-NaN image against anything; we fail it.
+  ImageData a;
+  a.width = a.height = 2;
+  a.channels = 3;
+  a.channel_names = {"R", "G", "B"};
+  a.pixels.assign(12, 0.5f);
+  ImageData b = a;
+  b.pixels.assign(12, std::nanf(""));
+  DiffThresholds loose;
+  loose.fail = 1e9;
+  loose.warn = 1e9;
+  loose.allow_failures = 1000;
+  const DiffReport r = diff_images(a, b, loose);
+  EXPECT_EQ(r.status, DiffStatus::kFail);
+  EXPECT_EQ(r.nan_b, 12u);
+  EXPECT_EQ(diff_images(a, a, loose).status, DiffStatus::kPass);
+}
+
 TEST_F(DiffPairs, ExitCodesFollowIdiff) {
   struct Case {
     std::vector<std::string> args;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 namespace whitted {
@@ -64,6 +65,28 @@ TEST(ImageIo, UnsupportedExtensionsAreRefused) {
 
 TEST(ImageIo, ReadingAMissingImageIsAnInputError) {
   EXPECT_THROW(read_image("/nonexistent/x.exr"), InputError);
+}
+
+TEST(ImageIo, APartialImageWithTamperedPixelsIsRefused) {
+  test::TempDir dir;
+  PartialImage p{gradient(4, 3), std::vector<uint8_t>(12, 1), "0123", "out.png"};
+  const std::string good = dir.file("good.partial.exr");
+  write_partial_image(good, p);
+  EXPECT_TRUE(is_partial_image(good));
+  EXPECT_EQ(read_partial_image(good).film.rgb, p.film.rgb);
+  p.film.rgb[7] = std::nanf("");
+  const std::string bad = dir.file("bad.partial.exr");
+  write_partial_image(bad, p);
+  try {
+    read_partial_image(bad);
+    ADD_FAILURE() << "a finished NaN pixel was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pixel (2, 0)"), std::string::npos) << e.what();
+  }
+  // An EXR that is not ours is not a partial image.
+  const std::string plain = dir.file("plain.exr");
+  write_image(plain, gradient(4, 3), {});
+  EXPECT_FALSE(is_partial_image(plain));
 }
 
 }  // namespace

@@ -100,6 +100,21 @@ TEST(Render, ContributionCutoffSkipsRaysWhoseWeightFallsBelowIt) {
   EXPECT_EQ(render_text(index_matched_glass(5, 0.5f, 0.3f)).at(20, 20), Color(0.f));
 }
 
+TEST(Render, TheRayBudgetCutsASamplesTreeLikeASmallContribution) {
+  // Index-matched glass at depth 5: each camera sample spawns two refraction
+  // rays (in and out). A budget of one ray cuts the second, as a contribution
+  // cut-off would, and counts the sample.
+  Scene scene = test::load_scene_text(index_matched_glass(5, 1.f, 0.f));
+  const RenderResult full = render(scene, RenderOptions{});
+  EXPECT_EQ(full.counters.samples_cut, 0u);
+  EXPECT_FLOAT_EQ(full.film.at(20, 20).r, 1.f);
+  scene.settings.max_rays_per_sample = 1;
+  const RenderResult cut = render(scene, RenderOptions{});
+  EXPECT_GT(cut.counters.samples_cut, 0u);
+  EXPECT_EQ(cut.film.at(20, 20), Color(0.f));
+  EXPECT_LT(cut.counters.of(RayKind::kRefraction), full.counters.of(RayKind::kRefraction));
+}
+
 TEST(Render, PointLightAttenuationAndSpotCone) {
   const std::string base = R"({
     "camera": {"type": "orthographic", "eye": [0, 5, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "height": 4},

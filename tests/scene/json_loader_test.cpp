@@ -70,6 +70,23 @@ TEST(JsonLoaderErrors, SchemaViolationsNameTheJsonPointer) {
   expect_error(R"({"objects": []})", {"missing required key 'camera'"});
 }
 
+TEST(JsonLoaderErrors, DuplicateKeysAreErrorsAtTheirPointer) {
+  // nlohmann::json would keep the last value: the second "objects" drops the scene.
+  expect_error(scene_with(R"("objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+                               "objects": [])"),
+               {": /objects: duplicate key 'objects'"});
+  expect_error(scene_with(R"("materials": {"m": {"diffuse": [1, 1, 1], "diffuse": [0, 0, 0]}})"),
+               {"/materials/m/diffuse: duplicate key"});
+  expect_error(scene_with(R"("objects": [{"type": "sphere"}, {"type": "sphere", "radius": 1,
+                               "radius": 2}])"),
+               {"/objects/1/radius: duplicate key"});
+}
+
+TEST(JsonLoaderErrors, ColoursMustFitAFloat) {
+  expect_error(scene_with(R"("materials": {"m": {"diffuse": [1e39, 0, 0]}})"),
+               {"/materials/m/diffuse/0", "a float can hold"});
+}
+
 TEST(JsonLoaderErrors, DegenerateCamerasAndImages) {
   expect_error(
       R"({"camera": {"type": "perspective", "eye": [0,0,5], "look_at": [0,0,0], "up": [0,0,1]}})",
