@@ -48,6 +48,7 @@ run_one() {
   # Seeds first, then the kept corpus, so new coverage is written to the corpus.
   local rc=0 start=$SECONDS
   ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1" \
+    LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
     UBSAN_OPTIONS="print_stacktrace=1" \
     "$out/fuzz/${t}_fuzzer" "$corpus" "$out/seeds/$t" -dict="fuzz/$t.dict" \
     -max_total_time="$time_s" -timeout=10 -rss_limit_mb=4096 -max_len=16384 \

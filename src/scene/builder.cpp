@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <unordered_map>
 
 namespace whitted {
 
@@ -376,6 +377,17 @@ Scene SceneBuilder::finish() {
     scene_.warnings.add(w.count == 1
                             ? w.first
                             : w.first + " (and " + std::to_string(w.count - 1) + " more like it)");
+  // The same line from every copy of an included file is said once, counted.
+  {
+    std::vector<std::string>& all = scene_.warnings.messages;
+    std::unordered_map<std::string, size_t> seen;  // message -> times
+    std::vector<std::string> once;
+    for (std::string& m : all)
+      if (seen[m]++ == 0) once.push_back(m);
+    for (std::string& m : once)
+      if (const size_t n = seen[m]; n > 1) m += " (" + std::to_string(n) + " times)";
+    all = std::move(once);
+  }
 
   DVec3 forward = cam.look_at - cam.eye;
   if (!(glm::length(forward) > 0))
