@@ -60,6 +60,9 @@ InterruptGuard::InterruptGuard() {
   // A file-size limit (ulimit -f) then fails write(2) with EFBIG, reported as
   // an output error, instead of killing the process mid-write.
   std::signal(SIGXFSZ, SIG_IGN);
+  // A FIFO whose reader went away: write(2) fails with EPIPE, reported as an
+  // output error naming the file, instead of a silent death by SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
 }
 
 InterruptGuard::~InterruptGuard() {
@@ -71,6 +74,9 @@ InterruptGuard::~InterruptGuard() {
 CooperativeInterrupts::CooperativeInterrupts() {
   g_requested.store(false);
   g_signal.store(0);
+}
+
+void CooperativeInterrupts::begin() {
   g_cooperative.store(true);
 }
 
@@ -82,7 +88,7 @@ const std::atomic<bool>& CooperativeInterrupts::requested() const {
   return g_requested;
 }
 
-int CooperativeInterrupts::signal() const {
+int CooperativeInterrupts::last_signal() {
   return g_signal.load();
 }
 

@@ -22,15 +22,21 @@ class InterruptGuard {
 
 class CooperativeInterrupts {
  public:
+  /// Clears the request; signals still end the process until begin().
   CooperativeInterrupts();
+  /// Leaves cooperative mode: a signal from now on ends the process at once.
   ~CooperativeInterrupts();
+  /// From now on the first signal is a request (the tile loop polls it).
+  void begin();
   CooperativeInterrupts(const CooperativeInterrupts&) = delete;
   CooperativeInterrupts& operator=(const CooperativeInterrupts&) = delete;
 
   /// Set once a signal arrived (in this scope).
   const std::atomic<bool>& requested() const;
-  /// The signal that arrived (SIGINT or SIGTERM), or 0.
-  int signal() const;
+  /// The signal that arrived (SIGINT or SIGTERM), or 0; still valid after the
+  /// scope ended, so read it after leaving cooperative mode.
+  static int last_signal();
+  int signal() const { return last_signal(); }
   /// The conventional exit status for it, 128 + signal (130 for SIGINT, 143 for SIGTERM).
   int exit_code() const { return 128 + signal(); }
 };

@@ -3,6 +3,7 @@
 #include "app/interrupt.h"
 #include "app/stats_json.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "image/heatmap.h"
 #include "image/image_io.h"
 #include "lab/regress.h"
@@ -71,11 +72,19 @@ std::string this_binary() {
   return ec ? "whitted" : p.string();
 }
 
+/// A file of the suite or of a render, only if it is a regular file (a FIFO
+/// reference would block the comparison forever).
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return read_input_file(path);
+}
+
+/// A render's log: empty when there is none (the render could not start).
+std::string read_log(const std::string& path) {
+  try {
+    return read_input_file(path);
+  } catch (const InputError&) {
+    return {};
+  }
 }
 
 /// The last lines of a log, enough to say why a render failed.
@@ -251,7 +260,7 @@ int run_regress(const RegressArgs& given) {
     std::printf("[ RUN      ] %s\n", c.name.c_str());
 
     auto render_failed = [&](const Job& j, const std::string& what) {
-      const std::string log = tail(read_text(j.log));
+      const std::string log = tail(read_log(j.log));
       if (j.timed_out) {
         r.status = RegressStatus::kCrash;
         char buf[96];
@@ -381,7 +390,7 @@ int run_regress(const RegressArgs& given) {
             r.why.push_back(label + ": identical");
           }
         }
-      } catch (const std::runtime_error& e) {
+      } catch (const std::exception& e) {
         // An unreadable or absurd reference (or render) fails this scene only;
         // the rest of the suite runs and the report is written.
         r.status = RegressStatus::kFailed;

@@ -393,6 +393,14 @@ RenderJob prepare_render(const RenderArgs& a) {
 
 namespace {
 
+/// Two outputs that do not exist yet but would be the same file.
+bool same_place(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  const auto pa = std::filesystem::absolute(resolve_output(a).path, ec).lexically_normal();
+  const auto pb = std::filesystem::absolute(resolve_output(b).path, ec).lexically_normal();
+  return pa == pb;
+}
+
 /// Every output of the run, checked before anything is traced: images go only
 /// to regular files or new paths, no output may name an input of the run (the
 /// scene, an include, a mesh, a texture, ...), and --partial replaces only a
@@ -429,7 +437,7 @@ void check_outputs(const RenderArgs& a, const Scene& scene, bool cost) {
         throw InputError(option + " " + path + ": is an input of this render ('" + input +
                          "'); choose another output (nothing was written)");
     for (const auto& [other_option, other] : outputs)
-      if (&other != &path && same_file(path, other))
+      if (&other != &path && (same_file(path, other) || same_place(path, other)))
         throw InputError(option + " " + path + " and " + other_option + " " + other +
                          ": the same file");
   }
@@ -486,10 +494,12 @@ int run_render(const RenderArgs& a) {
   // while loading or writing ends the run at once (app/interrupt.h).
   std::optional<CooperativeInterrupts> interrupts(std::in_place);
   options.stop = &interrupts->requested();
+  options.before_tiles = [&interrupts] { interrupts->begin(); };
   RenderResult result = render(scene, options);
-  const int stop_signal = interrupts->signal();
   options.stop = nullptr;
-  interrupts.reset();
+  options.before_tiles = nullptr;
+  interrupts.reset();  // first, so that no signal can fall between the read and the end
+  const int stop_signal = CooperativeInterrupts::last_signal();
   bar.finish();
   if (result.stopped || stop_signal != 0) {
     const size_t finished =

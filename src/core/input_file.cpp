@@ -60,8 +60,10 @@ uint64_t check_input_file(const std::string& path, uint64_t max_bytes) {
 }
 
 std::string read_input_file(const std::string& path, uint64_t max_bytes) {
-  check_name(path);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  // stat first: opening a device can itself do something (a tape rewinds, a
+  // watchdog arms); then fstat the descriptor, against a swap in between.
+  check_input_file(path, max_bytes);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
     struct stat st {};

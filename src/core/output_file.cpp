@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -49,7 +50,18 @@ bool write_all(int fd, std::string_view bytes) {
 }
 
 void write_in_place(const OutputTarget& t, const std::string& shown, std::string_view bytes) {
-  const int fd = ::open(t.path.c_str(), O_WRONLY | O_CLOEXEC);
+  // Our own standard streams are written through their descriptors: reopening
+  // /proc/self/fd/1 would start a redirected log at offset 0.
+  const int own =
+      t.path == "/dev/stdout" || t.path == "/proc/self/fd/1" || t.path == "/dev/fd/1"   ? 1
+      : t.path == "/dev/stderr" || t.path == "/proc/self/fd/2" || t.path == "/dev/fd/2" ? 2
+                                                                                        : -1;
+  if (own >= 0) {
+    std::fflush(nullptr);
+    if (!write_all(own, bytes)) fail(shown, "cannot write", errno);
+    return;
+  }
+  const int fd = ::open(t.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) fail(shown, "cannot open for writing", errno);
   if (!write_all(fd, bytes)) {
     const int err = errno;
@@ -96,6 +108,24 @@ void write_replacing(const OutputTarget& t, const std::string& shown, std::strin
 OutputTarget resolve_output(const std::string& path) {
   if (path.find('\0') != std::string::npos) throw OutputError("output path contains a NUL byte");
   if (path.empty()) throw OutputError("empty output path");
+  struct stat followed {};
+  if (::stat(path.c_str(), &followed) == 0) {
+    if (S_ISDIR(followed.st_mode)) throw OutputError(path + ": is a directory, not a file");
+    if (S_ISBLK(followed.st_mode))
+      throw OutputError(path + ": a block device; outputs are never written to one");
+    // A device, FIFO or socket (/dev/stdout when stdout is a pipe: the link
+    // names "pipe:[N]", not a path) is written in place, through the name given.
+    if (!S_ISREG(followed.st_mode)) return {path, true, true};
+    // /dev/stdout, /dev/fd/N, /proc/self/fd/N naming a regular file (`>> log`):
+    // the open descriptor's file, written in place, so its offset and the file
+    // itself stay the caller's.
+    if (path.rfind("/dev/std", 0) == 0 || path.rfind("/dev/fd/", 0) == 0 ||
+        path.rfind("/proc/", 0) == 0)
+      return {path, true, true};
+    std::error_code ec;
+    const fs::path real = fs::canonical(path, ec);
+    if (!ec) return {real.string(), false, true};
+  }
   fs::path p(path);
   for (int hops = 0;; ++hops) {
     struct stat st {};

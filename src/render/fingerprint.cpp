@@ -174,6 +174,7 @@ uint64_t render_fingerprint(const Scene& scene, const RenderOptions& options) {
   const RenderSettings& s = scene.settings;
   h(s.max_depth);
   h(s.min_contribution);
+  h(s.max_rays_per_sample);
   h(s.spp);
   h(s.background);
   h(s.ambient);

@@ -367,6 +367,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   if (options.surface_aovs && options.aa == RenderOptions::Aa::kAdaptive)
     throw InputError("surface AOVs need uniform sampling (not --aa adaptive or --spd-sampling)");
   t0 = std::chrono::steady_clock::now();
+  if (options.before_tiles) options.before_tiles();
   arena.execute([&] {
     const bool adaptive = options.aa == RenderOptions::Aa::kAdaptive;
     if (adaptive && options.cost)

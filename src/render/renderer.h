@@ -45,6 +45,10 @@ struct RenderOptions {
   /// one in progress is abandoned at its next pixel row; RenderResult::done says
   /// which pixels are finished.
   const std::atomic<bool>* stop = nullptr;
+  /// Called once textures are decoded and the structure is built, just before
+  /// the first tile: where an interruption turns from "exit now" into "stop
+  /// after this row" (app/interrupt.h).
+  std::function<void()> before_tiles;
   /// Continuing an interrupted render: pixels with resume_done[i] != 0 are taken
   /// from resume_film and the tiles (adaptive: rows) made only of them are not
   /// traced. Every pixel is a pure function of (scene, options, pixel), so the

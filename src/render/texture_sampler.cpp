@@ -27,16 +27,17 @@ float srgb_to_linear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-/// The cell index along one axis; 0 where the quotient leaves long long's
-/// range (a converted infinity or NaN would be undefined behaviour).
-long long cell(double coordinate, double size) {
+/// The parity of the cell index along one axis; 0 where the quotient leaves
+/// long long's range (converting an infinity or NaN would be undefined).
+int cell(double coordinate, double size) {
   const double f = std::floor(coordinate / size);
-  return std::isfinite(f) && std::abs(f) < 9e18 ? static_cast<long long>(f) : 0;
+  return std::isfinite(f) && std::abs(f) < 9e18 ? static_cast<int>(static_cast<long long>(f) & 1)
+                                                : 0;
 }
 
 Color checker(const Texture& t, Vec2 uv, const DVec3& world) {
   const double size = t.checker_size;
-  long long parity;
+  int parity;
   if (t.checker_space == CheckerSpace::kWorld)
     parity = cell(world.x, size) + cell(world.y, size) + cell(world.z, size);
   else

@@ -1079,6 +1079,24 @@ CASES = [
         ]
     ],
     Case(
+        "stats-to-stdout-pipe",
+        "--stats /dev/stdout with stdout a pipe (the link names pipe:[N]): written in place",
+        {"s.json": scene()},
+        ["render", "s.json", "-o", "out.png", "--stats", "/dev/stdout", "-q"],
+        0,
+        stdout=['"rays"'],
+        exists={"out.png": "png"},
+    ),
+    Case(
+        "stats-over-the-image",
+        "-o x.exr --stats x.exr on a new path: both outputs would be one file",
+        {"s.json": scene()},
+        ["render", "s.json", "-o", "x.exr", "--stats", "x.exr", "-q"],
+        2,
+        stderr=["the same file"],
+        absent=["x.exr"],
+    ),
+    Case(
         "sigint-while-writing",
         "SIGINT while the stats are written (to a FIFO nobody reads): out within 1 s",
         {"s.json": scene(), "stats.fifo": Fifo()},

@@ -45,7 +45,14 @@ class JsonSceneLoader {
       if (const Json* img = JsonReader::find(doc, "image")) image(*img, "/image");
       if (const Json* rs = JsonReader::find(doc, "render")) render(*rs, "/render");
     }
-    if (const Json* m = JsonReader::find(doc, "materials")) materials(*m, "/materials");
+    // A file included many times defines its materials once: copies of its
+    // objects then share material ids (and duplicate triangles are found).
+    if (auto known = includes_.materials.find(path_); known != includes_.materials.end()) {
+      material_ids_ = known->second;
+    } else {
+      if (const Json* m = JsonReader::find(doc, "materials")) materials(*m, "/materials");
+      includes_.materials.emplace(path_, material_ids_);
+    }
     if (const Json* l = JsonReader::find(doc, "lights")) lights(*l, "/lights", xf);
     if (const Json* o = JsonReader::find(doc, "objects")) objects(*o, "/objects", xf);
   }

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -19,6 +21,8 @@ struct JsonIncludes {
   /// names many times is read, parsed and resolved once.
   std::unordered_map<std::string, std::shared_ptr<const nlohmann::json>> docs;
   std::unordered_map<std::string, std::string> canonical;
+  /// Each file's material names and ids, made on its first load.
+  std::unordered_map<std::string, std::map<std::string, uint32_t>> materials;
 };
 
 /// Loads a JSON scene file into `builder`. At top level the camera, image and
