@@ -2,6 +2,8 @@
 
 #include "core/input_file.h"
 
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
@@ -165,7 +167,8 @@ void SceneBuilder::remove_duplicate_triangles() {
     return c;
   };
   std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
-  for (size_t t = 0; t < n; ++t) {
+  // In parallel: on a 1M-triangle mesh the pass is otherwise ~15 % of the load.
+  tbb::parallel_for(size_t{0}, n, [&](size_t t) {
     const std::array<DVec3, 3> c = corners(t);
     uint64_t h = 1469598103934665603ull ^ g.tri_material[t];
     for (const DVec3& p : c)
@@ -177,8 +180,8 @@ void SceneBuilder::remove_duplicate_triangles() {
         h ^= h >> 29;
       }
     keyed[t] = {h, static_cast<uint32_t>(t)};
-  }
-  std::sort(keyed.begin(), keyed.end());
+  });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
   std::vector<char> drop(n, 0);
   size_t dropped = 0;
   for (size_t i = 0; i < n;) {
