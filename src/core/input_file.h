@@ -24,6 +24,9 @@ uint64_t check_input_file(const std::string& path, uint64_t max_bytes = kAnySize
 /// checked with fstat, so a FIFO swapped in after the check still cannot block.
 std::string read_input_file(const std::string& path, uint64_t max_bytes = kAnySize);
 
+/// "a FIFO", "a character device", ... for a stat mode that is not a regular file.
+std::string file_kind(unsigned mode);
+
 /// Same file (device and inode) as an existing `other`.
 bool same_file(const std::string& a, const std::string& b);
 

@@ -1,6 +1,7 @@
 #include "core/output_file.h"
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/temporary_files.h"
 
 #include <fcntl.h>
@@ -18,15 +19,6 @@ namespace whitted {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string kind_of(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
 
 /// write(2) until every byte is out; false with errno set on failure.
 bool write_all(int fd, std::string_view bytes) {
@@ -152,7 +144,7 @@ void check_image_output(const std::string& path, const std::string& option) {
     if (t.special) {
       struct stat st {};
       ::stat(t.path.c_str(), &st);
-      throw InputError(option + " " + path + ": not a regular file (" + kind_of(st.st_mode) +
+      throw InputError(option + " " + path + ": not a regular file (" + file_kind(st.st_mode) +
                        "); images are written only to regular files or new paths");
     }
   } catch (const OutputError& e) {
@@ -166,7 +158,7 @@ void write_output_file(const std::string& path, std::string_view bytes, bool all
     if (!allow_special) {
       struct stat st {};
       ::stat(t.path.c_str(), &st);
-      throw OutputError(path + ": not a regular file (" + kind_of(st.st_mode) +
+      throw OutputError(path + ": not a regular file (" + file_kind(st.st_mode) +
                         "); images are written only to regular files or new paths");
     }
     write_in_place(t, path, bytes);
