@@ -49,6 +49,7 @@ add_library(whitted_core STATIC
   lab/sweep.cpp
   render/optics.cpp
   render/fingerprint.cpp
+  render/interfaces.cpp
   render/plan.cpp
   render/renderer.cpp
   render/texture_sampler.cpp

@@ -29,6 +29,8 @@ add_executable(whitted_tests
   image/tonemap_test.cpp
   render/optics_test.cpp
   render/medium_stack_test.cpp
+  render/interfaces_test.cpp
+  render/fog_test.cpp
   render/adaptive_sampler_test.cpp
   render/nonfinite_test.cpp
   render/plan_test.cpp

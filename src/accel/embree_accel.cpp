@@ -39,12 +39,35 @@ void user_bounds(const RTCBoundsFunctionArguments* args) {
   *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0.f, b.hi.x, b.hi.y, b.hi.z, 0.f};
 }
 
+/// The intersection context of a query that must not return one primitive
+/// (Hit::skip): Embree's context filter drops it among its triangles, and our
+/// user geometry reads it here.
+struct SkipContext {
+  RTCIntersectContext base;
+  unsigned geom_id;
+  unsigned prim_id;
+};
+
+void skip_filter(const RTCFilterFunctionNArguments* args) {
+  const auto* ctx = reinterpret_cast<const SkipContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    if (RTCHitN_geomID(args->hit, args->N, i) == ctx->geom_id &&
+        RTCHitN_primID(args->hit, args->N, i) == ctx->prim_id)
+      args->valid[i] = 0;
+  }
+}
+
 void user_intersect(const RTCIntersectFunctionNArguments* args) {
   if (!args->valid[0]) return;  // rtcIntersect1 only: N == 1
   const auto* ud = static_cast<const EmbreeAccel::UserData*>(args->geometryUserPtr);
   auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
   const Ray ray = to_ray(rh->ray);
   Hit h{rh->ray.tfar};
+  if (args->context->filter == skip_filter) {
+    const auto* ctx = reinterpret_cast<const SkipContext*>(args->context);
+    if (ctx->geom_id == args->geomID) h.skip = ud->first_prim + ctx->prim_id;
+  }
   if (!ud->geometry->intersect(ud->first_prim + args->primID, ray, h)) return;
   rh->ray.tfar = h.t;
   rh->hit.u = rh->hit.v = 0.f;
@@ -102,6 +125,8 @@ EmbreeAccel& EmbreeAccel::operator=(EmbreeAccel&& o) noexcept {
   device_ = std::exchange(o.device_, nullptr);
   scene_ = std::exchange(o.scene_, nullptr);
   for (int i = 0; i < 3; ++i) geom_first_prim_[i] = o.geom_first_prim_[i];
+  sphere_begin_ = o.sphere_begin_;
+  quadric_begin_ = o.quadric_begin_;
   boxes_ = std::move(o.boxes_);
   sphere_buffer_ = std::move(o.sphere_buffer_);
   user_data_ = std::move(o.user_data_);
@@ -138,7 +163,10 @@ void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes,
   scene_ = rtcNewScene(device_);
   const RTCBuildQuality quality = quality_of(config_.quality);
   rtcSetSceneBuildQuality(scene_, quality);
-  if (config_.robust) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  // The context filter serves only the interface queries (Hit::skip); Embree
+  // calls it only when a context carries one, so other rays pay nothing for it.
+  rtcSetSceneFlags(scene_, (config_.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE) |
+                               RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
 
   if (g.triangle_count() > 0) {
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -167,6 +195,8 @@ void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes,
     rtcAttachGeometryByID(scene_, geom, id);
     rtcReleaseGeometry(geom);
   };
+  sphere_begin_ = g.sphere_begin();
+  quadric_begin_ = g.quadric_begin();
   const uint32_t spheres = g.quadric_begin() - g.sphere_begin();
   if (spheres > 0) {
     geom_first_prim_[kSphereGeom] = g.sphere_begin();
@@ -220,14 +250,21 @@ float EmbreeAccel::start(const Ray& ray) const {
 
 bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {
   if (!scene_ || !embree_can_trace(ray) || std::isnan(hit.t)) return false;
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
+  SkipContext ctx{};
+  rtcInitIntersectContext(&ctx.base);
+  if (hit.skip != kNoPrimitive) {
+    ctx.base.filter = skip_filter;
+    ctx.geom_id = hit.skip >= quadric_begin_  ? kQuadricGeom
+                  : hit.skip >= sphere_begin_ ? kSphereGeom
+                                              : kTriangleGeom;
+    ctx.prim_id = hit.skip - geom_first_prim_[ctx.geom_id];
+  }
   RTCRayHit rh;
   rh.ray = {ray.org.x, ray.org.y, ray.org.z, start(ray), ray.dir.x, ray.dir.y,
             ray.dir.z, 0.f,       hit.t,     ~0u,        0u,        0u};
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene_, &ctx, &rh);
+  rtcIntersect1(scene_, &ctx.base, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   hit.t = rh.ray.tfar;
   hit.prim = geom_first_prim_[rh.hit.geomID] + rh.hit.primID;

@@ -237,7 +237,8 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
       ->delimiter(',');
   cmd->add_option("--plan-off", a.plan_off,
                   "Switch RenderPlan skips off to measure them: shadow-rays, back-lights, "
-                  "reflection, refraction, brute-force, or all (comma-separated)");
+                  "reflection, refraction, brute-force, shadow-cache, interfaces, fog, or all "
+                  "(comma-separated)");
   cmd->add_option("--numerics", a.numerics,
                   "Intersection and spawn arithmetic: robust (default), rtg6 (integer-ulp "
                   "offsets) or textbook (Moller-Trumbore, naive sphere, fixed 1e-4 epsilon)")
@@ -247,6 +248,10 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
                   "Exposure in stops: the image is scaled by 2^EV (EXR too); default the "
                   "scene's render.exposure, else 0")
       ->check(CLI::Range(-64.0, 64.0));
+  cmd->add_flag("--transmissive-shadows,!--no-transmissive-shadows", a.transmissive_shadows,
+                "Shadow rays pass transmissive objects, filtered by each interface's colour and "
+                "absorbed inside media (Whitted's filtered shadows, no caustics), for any scene "
+                "format; default the scene's render.transmissive_shadows, else off");
   cmd->add_option("--tonemap", a.tonemap,
                   "PNG display transform: " + tonemap_names() +
                       " (default: pbr-neutral for glTF files, as glTF viewers; else the "
@@ -337,6 +342,7 @@ RenderJob prepare_render(const RenderArgs& a) {
   load_options.default_lights = a.default_lights != "none";
   Scene scene = load_scene(a.scene, load_options);
   if (a.exposure != kUnsetExposure) scene.settings.exposure = a.exposure;
+  if (a.transmissive_shadows != 0) scene.settings.transmissive_shadows = a.transmissive_shadows > 0;
   if (!a.tonemap.empty()) scene.settings.tonemap = a.tonemap;
   if (!a.environment.empty()) {
     try {

@@ -46,6 +46,7 @@ struct RenderArgs {
   std::string tonemap;               ///< PNG display transform; empty: the scene's, else clamp
   std::string default_lights = "camera";  ///< camera | none
   std::string environment;                ///< an equirectangular image seen by escaping rays
+  int transmissive_shadows = 0;           ///< 1: on, -1: off (--no-...), 0: the scene's
   std::string command_line;
 };
 

@@ -107,6 +107,7 @@ uint64_t render_fingerprint(const Scene& scene, const RenderOptions& options) {
     h(m.fresnel);
     h(m.thin_walled);
     h(m.absorption);
+    h(m.priority);
     h(m.specular_model);
     h(m.diffuse_texture);
     h(m.emission);
@@ -179,6 +180,13 @@ uint64_t render_fingerprint(const Scene& scene, const RenderOptions& options) {
   h(s.background);
   h(s.ambient);
   h(s.transmissive_shadows);
+  h(s.fog.mode);
+  h(s.fog.start);
+  h(s.fog.end);
+  h(s.fog.density);
+  h(s.fog.base);
+  h(s.fog.falloff);
+  h(s.fog.color);
   h(s.error_color);
   h(s.spd_ray_tree);
   h(s.environment.texture);

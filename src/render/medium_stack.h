@@ -1,21 +1,49 @@
 #pragma once
-// The media a ray is inside, innermost last (Schmidt & Budge 2002, "Simple
-// Nested Dielectrics"): entering an object pushes its index of refraction,
-// leaving removes that object's entry, wherever it is, so overlapping or
-// nested solids resolve to the right pair of indices.
+// The media a ray is inside, in the order it entered them (Schmidt & Budge
+// 2002, "Simple Nested Dielectrics"). Entering an object adds it, leaving
+// removes that object's entry wherever it is, so overlapping or nested solids
+// resolve to the right pair of indices. The medium the ray travels in is the
+// entry of highest priority, ties going to the one entered last; a surface
+// that does not change it is no interface (render/interfaces.h).
 
 #include <cstdint>
+#include <limits>
 
 namespace whitted {
+
+/// Object index of the medium outside every object.
+inline constexpr uint32_t kAir = std::numeric_limits<uint32_t>::max();
 
 class MediumStack {
  public:
   static constexpr int kCapacity = 8;
 
-  float current_ior() const { return size_ ? ior_[size_ - 1] : 1.f; }
-  /// The material of the innermost medium (for absorption), or 0 (the default) outside.
-  uint32_t current_material() const { return size_ ? material_[size_ - 1] : 0; }
   int size() const { return size_; }
+  /// Index of the medium the ray travels in, or -1 outside every object.
+  int current() const {
+    int best = -1;
+    for (int i = 0; i < size_; ++i)
+      if (best < 0 || priority_[i] >= priority_[best]) best = i;
+    return best;
+  }
+  float current_ior() const {
+    const int i = current();
+    return i < 0 ? 1.f : ior_[i];
+  }
+  /// The material of the current medium (for absorption), or 0 (the default) outside.
+  uint32_t current_material() const {
+    const int i = current();
+    return i < 0 ? 0 : material_[i];
+  }
+  uint32_t current_object() const {
+    const int i = current();
+    return i < 0 ? kAir : object_[i];
+  }
+  bool contains(uint32_t object) const {
+    for (int i = 0; i < size_; ++i)
+      if (object_[i] == object) return true;
+    return false;
+  }
 
   /// The index inside `object` if the ray is in it, else `fallback`.
   float ior_of(uint32_t object, float fallback) const {
@@ -24,19 +52,17 @@ class MediumStack {
     return fallback;
   }
 
-  MediumStack entered(uint32_t object, float ior, uint32_t material = 0) const {
+  MediumStack entered(uint32_t object, float ior, uint32_t material = 0,
+                      int32_t priority = 0) const {
     MediumStack s = *this;
     if (s.size_ == kCapacity) {  // deeper nesting than we track: forget the outermost
-      for (int i = 1; i < kCapacity; ++i) {
-        s.object_[i - 1] = s.object_[i];
-        s.ior_[i - 1] = s.ior_[i];
-        s.material_[i - 1] = s.material_[i];
-      }
+      for (int i = 1; i < kCapacity; ++i) s.move(i, i - 1);
       --s.size_;
     }
     s.object_[s.size_] = object;
     s.ior_[s.size_] = ior;
     s.material_[s.size_] = material;
+    s.priority_[s.size_] = priority;
     ++s.size_;
     return s;
   }
@@ -45,11 +71,7 @@ class MediumStack {
     MediumStack s = *this;
     for (int i = s.size_ - 1; i >= 0; --i) {
       if (s.object_[i] != object) continue;
-      for (int k = i + 1; k < s.size_; ++k) {
-        s.object_[k - 1] = s.object_[k];
-        s.ior_[k - 1] = s.ior_[k];
-        s.material_[k - 1] = s.material_[k];
-      }
+      for (int k = i + 1; k < s.size_; ++k) s.move(k, k - 1);
       --s.size_;
       break;
     }
@@ -57,9 +79,17 @@ class MediumStack {
   }
 
  private:
+  void move(int from, int to) {
+    object_[to] = object_[from];
+    ior_[to] = ior_[from];
+    material_[to] = material_[from];
+    priority_[to] = priority_[from];
+  }
+
   uint32_t object_[kCapacity] = {};
   float ior_[kCapacity] = {};
   uint32_t material_[kCapacity] = {};
+  int32_t priority_[kCapacity] = {};
   int size_ = 0;
 };
 

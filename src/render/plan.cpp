@@ -3,6 +3,7 @@
 #include "accel/list.h"
 #include "core/error.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 #include <vector>
@@ -48,6 +49,20 @@ RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
     plan.has_transmissive = plan.has_transmissive || mat.is_transmissive();
     plan.has_fresnel = plan.has_fresnel || (mat.is_transmissive() && mat.fresnel);
   }
+  {
+    std::vector<uint32_t> media;  // object ids, deduplicated below
+    for (uint32_t p = 0; p < g.primitive_count(); ++p) {
+      const Material& mat = scene.materials[g.material_of(p)];
+      if (!mat.is_medium()) continue;
+      plan.has_priorities = plan.has_priorities || mat.priority != 0;
+      const uint32_t object = g.object_of(p);
+      if (media.empty() || media.back() != object) media.push_back(object);
+    }
+    std::sort(media.begin(), media.end());
+    plan.medium_objects =
+        static_cast<uint32_t>(std::unique(media.begin(), media.end()) - media.begin());
+  }
+  plan.has_fog = scene.settings.fog.mode != RenderSettings::Fog::Mode::kNone;
   plan.has_lights_and_geometry = !scene.lights.empty() && g.primitive_count() > 0;
   const bool secondary = scene.settings.max_depth > 1;
 
@@ -61,6 +76,11 @@ RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
   plan.zero_weight_reflection = secondary && !switches.on(Skip::kReflection);
   plan.refraction = secondary && (plan.has_transmissive || !switches.on(Skip::kRefraction));
   plan.zero_weight_refraction = secondary && !switches.on(Skip::kRefraction);
+  // Shadow rays track media too when they pass transmissive objects.
+  plan.interfaces =
+      (plan.refraction || scene.settings.transmissive_shadows) &&
+      (plan.medium_objects >= 2 || (plan.medium_objects >= 1 && !switches.on(Skip::kInterfaces)));
+  plan.segment_walk = plan.interfaces || plan.has_fog || !switches.on(Skip::kFog);
   plan.accel = requested_accel;
   if (switches.on(Skip::kBruteForce) && g.bounded_count() < kMinPrimitivesForStructure &&
       requested_accel != ListAccel::kName) {
@@ -97,6 +117,12 @@ std::string RenderPlan::describe() const {
        accel_reason.empty() ? "structure: " + accel : "list: " + accel_reason);
   line(Skip::kShadowCache, shadow_cache && shadow_rays,
        "a shadow ray first tests the primitive that last occluded its light in this tile");
+  line(Skip::kInterfaces, !interfaces,
+       interfaces ? std::to_string(medium_objects) +
+                        " media: coincident surfaces and priorities resolved at each medium hit"
+                  : "fewer than two media: every medium surface is an interface");
+  line(Skip::kFog, !segment_walk,
+       has_fog ? "fog on every segment outside the media" : "no fog: no fog code");
   return o.str();
 }
 

@@ -19,15 +19,19 @@ enum class Skip : uint8_t {
                  ///< the whole refraction path and a refraction ray at every hit
   kBruteForce,   ///< no structure below kMinPrimitivesForStructure; off: the one asked for
   kShadowCache,  ///< a shadow ray first tests the light's last occluder; off: always traversed
+  kInterfaces,   ///< no medium interface queries unless two media can meet; off: at every
+                 ///< medium hit (render/interfaces.h)
+  kFog,          ///< no fog code without fog; off: the segment walk for every ray
   kCount,
 };
 
 inline constexpr std::array<const char*, size_t(Skip::kCount)> kSkipNames = {
-    "shadow-rays", "back-lights", "reflection", "refraction", "brute-force", "shadow-cache"};
+    "shadow-rays", "back-lights",  "reflection", "refraction",
+    "brute-force", "shadow-cache", "interfaces", "fog"};
 
 /// Which skips may be applied (all, unless switched off).
 struct PlanSwitches {
-  std::array<bool, size_t(Skip::kCount)> enabled{true, true, true, true, true, true};
+  std::array<bool, size_t(Skip::kCount)> enabled{true, true, true, true, true, true, true, true};
   bool on(Skip s) const { return enabled[size_t(s)]; }
   /// "reflection,back-lights" or "all"; throws InputError naming the option.
   static PlanSwitches parse_off(const std::string& list);
@@ -47,8 +51,16 @@ struct RenderPlan {
   bool refraction = true;               ///< the refraction path (per material: kt > 0)
   bool zero_weight_refraction = false;  ///< the refraction path at every hit
   bool shadow_cache = true;             ///< per-light last occluder tested first
-  std::string accel;                    ///< the structure actually used
-  std::string accel_reason;             ///< why it differs from the one asked for, if it does
+  uint32_t medium_objects = 0;          ///< objects of refracting solids (Material::is_medium)
+  bool has_priorities = false;          ///< some medium has a priority other than 0
+  bool has_fog = false;
+  /// Media can meet (two medium objects or more): each medium hit asks for a
+  /// coincident second surface and false hits are passed (render/interfaces.h).
+  bool interfaces = false;
+  /// Rays walk their segments (false hits, absorption and fog per segment).
+  bool segment_walk = false;
+  std::string accel;         ///< the structure actually used
+  std::string accel_reason;  ///< why it differs from the one asked for, if it does
   PlanSwitches switches;
   /// One line per decision, for --stats and the summary.
   std::string describe() const;

@@ -15,6 +15,10 @@ struct RayCounters {
   uint64_t shadow_cache_hits = 0;  ///< shadow rays answered by their light's last occluder
   int deepest = 0;                 ///< the largest depth any traced ray had (camera rays: 1)
   uint64_t samples_cut = 0;        ///< camera samples whose ray tree met the ray budget
+  /// Medium surfaces: queries for a coincident second surface, and surfaces
+  /// that were no interface (a lower-priority medium inside a higher one).
+  uint64_t interface_queries = 0;
+  uint64_t false_hits = 0;
 
   void count(RayKind k) { ++rays[static_cast<size_t>(k)]; }
   void reached(int depth) { deepest = depth > deepest ? depth : deepest; }
@@ -29,6 +33,8 @@ struct RayCounters {
     camera_hits += o.camera_hits;
     shadow_cache_hits += o.shadow_cache_hits;
     samples_cut += o.samples_cut;
+    interface_queries += o.interface_queries;
+    false_hits += o.false_hits;
     reached(o.deepest);
     return *this;
   }

@@ -1,6 +1,7 @@
 #include "render/whitted_integrator.h"
 
 #include "geometry/offset.h"
+#include "render/fog.h"
 #include "render/optics.h"
 
 namespace whitted {
@@ -55,6 +56,8 @@ WhittedIntegrator<kCount>::WhittedIntegrator(const Scene& scene,
       plan_(plan),
       textures_(textures),
       numerics_(intersector.geometry().numerics),
+      resolver_(intersector, scene.materials, plan.interfaces),
+      fog_base_(static_cast<float>(scene.settings.fog.base - scene.origin.y)),
       spawn_tmin_(whitted::spawn_tmin(numerics_)) {
   if (scene.camera.type == CameraType::kPerspective)
     cone_angle_ = pixel_spread;
@@ -190,7 +193,9 @@ Color WhittedIntegrator<kCount>::shade_camera(const Ray& ray, const Hit& hit, bo
   ctx.rays_left = scene_.settings.max_rays_per_sample;
   ctx.over_budget = false;
   Color c(0.f);
-  if (any_see_through_) {
+  if (plan_.segment_walk) {
+    c = walk(ray, hit, found, 1, Color(1.f), 0.f, {}, true, ctx);
+  } else if (any_see_through_) {
     c = shade_layers(ray, hit, found, 1, Color(1.f), 0.f, {}, true, ctx);
   } else {
     if (!found) return miss(ray);
@@ -206,6 +211,7 @@ Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, 
                                        const MediumStack& media, TraceContext& ctx) const {
   Hit hit{ray.tmax};
   const bool found = intersect(ray, hit, ctx);
+  if (plan_.segment_walk) return walk(ray, hit, found, depth, weight, travelled, media, false, ctx);
   if (any_see_through_)
     return shade_layers(ray, hit, found, depth, weight, travelled, media, false, ctx);
   // Inside an absorbing medium the segment to the next surface is attenuated (Beer-Lambert).
@@ -262,6 +268,78 @@ Color WhittedIntegrator<kCount>::shade_layers(const Ray& ray, Hit hit, bool foun
 }
 
 template <bool kCount>
+Color WhittedIntegrator<kCount>::walk(const Ray& ray, Hit hit, bool found, int depth, Color weight,
+                                      float travelled, MediumStack media, bool cull_back,
+                                      TraceContext& ctx) const {
+  const RenderSettings::Fog& fog = scene_.settings.fog;
+  const float len = glm::length(ray.dir);
+  const Vec3 unit = ray.dir / len;
+  Color out(0.f), through(1.f);  // what the passed segments let on
+  Ray r = ray;
+  float t_from = 0.f;    // where the segment being passed starts, along `ray`
+  float fog_kept = 1.f;  // the fog's share kept from the origin to t_from
+  bool counted = false;
+  // A bounded number of passes: beyond them the surface counts as opaque.
+  for (int layer = 0;; ++layer) {
+    // The segment up to this hit: absorbed inside a medium, fogged in air.
+    const float z = found ? (hit.t - t_from) * len : kInfinity;
+    if (media.size() > 0) {
+      const Color sigma = scene_.materials[media.current_material()].absorption;
+      if (max_component(sigma) > 0.f) {
+        if (!found) return out;  // an open mesh: the ray never leaves the medium
+        through *= glm::exp(-sigma * z);
+      }
+    } else if (plan_.has_fog) {
+      // Measured from the origin, so that a segment cut by passed layers keeps
+      // the same share as one that is not (linear fog is not multiplicative).
+      const float kept = fog_keep(fog, fog_base_, ray.org, unit, found ? hit.t * len : kInfinity);
+      const float f = fog_kept > 0.f ? std::min(kept / fog_kept, 1.f) : 0.f;
+      out += through * (1.f - f) * fog.color;
+      through *= f;
+      fog_kept = kept;
+    }
+    if (!found) return out + through * miss(ray);
+    if (layer >= 64) return out;
+    const SurfaceInfo s = intersector_.geometry().surface(r, hit);
+    const Material& m = scene_.materials[s.material];
+    float a = 1.f;
+    if (cull_back && !m.double_sided && glm::dot(ray.dir, s.n_outward) > 0.f) {
+      a = 0.f;
+    } else if (m.has_cutout()) {
+      a = coverage_at(m, ray, hit, s, travelled);
+      if (m.alpha_mode == AlphaMode::kMask) a = a >= m.alpha_cutoff ? 1.f : 0.f;
+    }
+    if (a > 0.f && plan_.interfaces && m.is_medium()) {
+      const Crossing c = resolver_.resolve(r, hit, s, media, &ctx.counters.interface_queries);
+      if (!c.real) {
+        // No interface: on through the lower-priority medium, as if missed.
+        ++ctx.counters.false_hits;
+        media = c.after;
+        t_from = c.t_far;
+        r.tmin = c.t_far;
+        hit = Hit{ray.tmax};
+        found = intersect(r, hit, ctx);
+        continue;
+      }
+      if (depth == 1 && !counted) ++ctx.counters.camera_hits;
+      return out + through * shade(ray, c.hit, depth, weight * through, travelled, media, ctx, &c);
+    }
+    if (a > 0.f) {
+      if (depth == 1 && !counted) ++ctx.counters.camera_hits;
+      counted = true;
+      const Color w = through * a;
+      out += w * shade(ray, hit, depth, weight * w, travelled, media, ctx);
+      if (a >= 1.f) return out;
+      through *= 1.f - a;
+    }
+    t_from = hit.t;  // on past this surface, along the same ray
+    r.tmin = hit.t;
+    hit = Hit{ray.tmax};
+    found = intersect(r, hit, ctx);
+  }
+}
+
+template <bool kCount>
 bool WhittedIntegrator<kCount>::shadow_occluded(const Ray& ray, size_t light,
                                                 TraceContext& ctx) const {
   // The cost image measures traversals, so it never takes the cache's shortcut.
@@ -279,7 +357,7 @@ bool WhittedIntegrator<kCount>::shadow_occluded(const Ray& ray, size_t light,
 
 template <bool kCount>
 Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist, size_t light,
-                                               TraceContext& ctx) const {
+                                               const MediumStack& media, TraceContext& ctx) const {
   ctx.counters.count(RayKind::kShadow);
   Ray r{origin, dir, spawn_tmin(), dist};
   const bool transmissive = scene_.settings.transmissive_shadows;
@@ -293,13 +371,23 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
     if (!blocked) return Color(1.f);
     if (by != kNoPrimitive && !scene_.materials[g.material_of(by)].has_cutout()) return Color(0.f);
   }
-  // Walk through transmissive occluders, attenuating by each one's kt, and
-  // through cut-outs (blended: by 1 - alpha).
+  // Walk through transmissive occluders, attenuating by each interface's kt
+  // and by the media between them (Beer-Lambert), and through cut-outs
+  // (blended: by 1 - alpha). Media are tracked as for camera rays: a surface
+  // that is no interface (a lower-priority medium inside a higher one) passes.
   Color T(1.f);
+  MediumStack inside = media;
+  float segment_from = 0.f;  // along r: where the current medium's segment starts
   for (int crossings = 0; crossings < 64; ++crossings) {
     Hit hit{r.tmax};
-    if (!intersect(r, hit, ctx)) return T;
-    const SurfaceInfo s = g.surface(r, hit);
+    const bool found = intersect(r, hit, ctx);
+    if (transmissive && inside.size() > 0) {
+      const Color sigma = scene_.materials[inside.current_material()].absorption;
+      if (max_component(sigma) > 0.f)
+        T *= glm::exp(-sigma * ((found ? hit.t : r.tmax) - segment_from));
+    }
+    if (!found) return T;
+    SurfaceInfo s = g.surface(r, hit);
     const Material& m = scene_.materials[s.material];
     bool passes = false;
     if (m.has_cutout()) {
@@ -313,12 +401,26 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
     }
     if (!passes) {
       if (!transmissive || !m.is_transmissive()) return Color(0.f);
-      T *= m.transmissive;
+      if (m.is_medium()) {
+        const Crossing c = resolver_.resolve(r, hit, s, inside, &ctx.counters.interface_queries);
+        const Material& at = scene_.materials[c.surface.material];
+        if (!at.is_transmissive()) return Color(0.f);  // an opaque surface at the same place
+        inside = c.after;
+        if (!c.real) {
+          segment_from = r.tmin = c.t_far;
+          continue;
+        }
+        T *= at.transmissive;
+        s = c.surface;
+      } else {
+        T *= m.transmissive;
+      }
     }
     if (max_component(T) <= 0.f) return Color(0.f);
     Vec3 o = spawn_origin(s, s.n_outward, dir);
     float travelled = glm::length(o - r.org);
     r = Ray{o, dir, spawn_tmin(), r.tmax - travelled};
+    segment_from = 0.f;
     if (!(r.tmax > 0.f)) return T;
   }
   return Color(0.f);
@@ -343,9 +445,11 @@ void WhittedIntegrator<kCount>::spawn(Vec3 origin, Vec3 dir, RayKind kind, int d
 
 template <bool kCount>
 Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth, Color weight,
-                                       float travelled, const MediumStack& media,
-                                       TraceContext& ctx) const {
-  SurfaceInfo s = intersector_.geometry().surface(ray, hit);
+                                       float travelled, const MediumStack& media, TraceContext& ctx,
+                                       const Crossing* crossing) const {
+  // At a coincident interface the surface's error bound covers both surfaces,
+  // so every ray spawned here starts past the two.
+  SurfaceInfo s = crossing ? crossing->surface : intersector_.geometry().surface(ray, hit);
   const Material& mat = scene_.materials[s.material];
   FirstHit* first = depth == 1 && ctx.first_hit && !ctx.first_hit->hit ? ctx.first_hit : nullptr;
   // Most materials are the same at every hit: their coefficients are read, not copied.
@@ -380,8 +484,8 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
       Vec3 o = spawn_origin(s, n, l);
       float shadow_dist =
           light.type == LightType::kDirectional ? kInfinity : glm::length(light.position - o);
-      Color T =
-          transmittance(o, l, shadow_dist, plan_.shadow_cache ? li : ShadowCache::kLights, ctx);
+      Color T = transmittance(o, l, shadow_dist, plan_.shadow_cache ? li : ShadowCache::kLights,
+                              media, ctx);
       if (behind) continue;
       if (!(max_component(T) > 0.f)) continue;
       float spec = 0.f;
@@ -417,7 +521,11 @@ Color WhittedIntegrator<kCount>::shade(const Ray& ray, const Hit& hit, int depth
     // Indices on either side from the media stack; leaving pops this object.
     float n1, n2;
     MediumStack next;
-    if (entering) {
+    if (crossing) {
+      n1 = crossing->n1;
+      n2 = crossing->n2;
+      next = crossing->after;
+    } else if (entering) {
       n1 = media.current_ior();
       n2 = m.ior;
       next = media.entered(s.object, m.ior, s.material);

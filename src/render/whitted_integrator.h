@@ -6,6 +6,7 @@
 
 #include "accel/accelerator.h"
 #include "geometry/offset.h"
+#include "render/interfaces.h"
 #include "render/medium_stack.h"
 #include "render/plan.h"
 #include "render/ray_counters.h"
@@ -85,8 +86,11 @@ class WhittedIntegrator {
   /// `travelled`: path length from the camera to ray.org (for the ray cone).
   Color trace(const Ray& ray, int depth, Color weight, float travelled, const MediumStack& media,
               TraceContext& ctx) const;
+  /// `crossing`: the resolved interface when `hit` is a medium surface met by
+  /// the segment walk (its surface, indices and media replace the stack's).
   Color shade(const Ray& ray, const Hit& hit, int depth, Color weight, float travelled,
-              const MediumStack& media, TraceContext& ctx) const;
+              const MediumStack& media, TraceContext& ctx,
+              const Crossing* crossing = nullptr) const;
   /// Texture `index` at a hit, sampled over the ray cone's footprint.
   glm::vec4 texture_at(int32_t index, const Ray& ray, const Hit& hit, const SurfaceInfo& s,
                        float travelled) const;
@@ -104,10 +108,17 @@ class WhittedIntegrator {
   /// attenuated by the medium the ray travels in.
   Color shade_layers(const Ray& ray, Hit hit, bool found, int depth, Color weight, float travelled,
                      const MediumStack& media, bool cull_back, TraceContext& ctx) const;
+  /// shade_layers for scenes with media that can meet or with fog
+  /// (RenderPlan::segment_walk): the ray's segments walked one by one, false
+  /// hits passed with the medium stack updated, each segment absorbed by its
+  /// medium or fogged in air, and a medium surface shaded as the interface it is.
+  Color walk(const Ray& ray, Hit hit, bool found, int depth, Color weight, float travelled,
+             MediumStack media, bool cull_back, TraceContext& ctx) const;
   /// Radiance of a ray that leaves the scene.
   Color miss(const Ray& ray) const;
-  /// Fraction of the light that reaches `origin` along `dir` within `dist`.
-  Color transmittance(Vec3 origin, Vec3 dir, float dist, size_t light, TraceContext& ctx) const;
+  /// Fraction of the light that reaches `origin` (inside `media`) along `dir` within `dist`.
+  Color transmittance(Vec3 origin, Vec3 dir, float dist, size_t light, const MediumStack& media,
+                      TraceContext& ctx) const;
   bool shadow_occluded(const Ray& ray, size_t light, TraceContext& ctx) const;
   /// Where a ray leaving surface point s in direction w starts (geometry/offset.h).
   Vec3 spawn_origin(const SurfaceInfo& s, Vec3 n, Vec3 w) const {
@@ -124,6 +135,8 @@ class WhittedIntegrator {
   float cone_angle_ = 0.f;  ///< perspective: footprint grows by this per unit of path
   float cone_width_ = 0.f;  ///< orthographic: constant footprint
   Numerics numerics_;       ///< the geometry's, read once
+  InterfaceResolver resolver_;
+  float fog_base_ = 0.f;  ///< the height fog's base, in the scene's float coordinates
   float spawn_tmin_;
   /// Per material: its coefficients, and whether textures or vertex colours
   /// vary them per hit (then coefficients_at computes them at each hit).

@@ -110,7 +110,7 @@ void SceneBuilder::add_mesh(std::span<const DVec3> positions, std::span<const gl
                      "--limit vertices=N)");
   Geometry& g = scene_.geometry;
   const uint32_t base = static_cast<uint32_t>(positions_.size());
-  const uint32_t object = new_object();
+  const uint32_t object = extras.object == kNewObject ? new_object() : extras.object;
   positions_.insert(positions_.end(), positions.begin(), positions.end());
   if (!normals.empty()) {
     if (!any_normals_) normals_.resize(base, DVec3(0.0));
@@ -197,6 +197,11 @@ void SceneBuilder::remove_duplicate_triangles() {
       for (size_t b = a + 1; b < j; ++b) {
         const uint32_t tb = keyed[b].second;
         if (drop[tb] || g.tri_material[tb] != g.tri_material[ta] || corners(tb) != ca) continue;
+        // Two media sharing a face are one interface between them
+        // (render/interfaces.h), so each keeps its copy.
+        if (g.tri_object[tb] != g.tri_object[ta] &&
+            scene_.materials[g.tri_material[ta]].is_medium())
+          continue;
         drop[tb] = 1;
         ++dropped;
       }

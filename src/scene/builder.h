@@ -8,6 +8,7 @@
 #include "scene/scene.h"
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -33,7 +34,11 @@ struct LightSpec {
 };
 
 /// Per-vertex data beyond positions, normals and uvs: each empty, or one per position.
+inline constexpr uint32_t kNewObject = std::numeric_limits<uint32_t>::max();
+
 struct MeshExtras {
+  /// The object the triangles belong to (SceneBuilder::new_object), or a new one.
+  uint32_t object = kNewObject;
   std::span<const Vec2> uvs1;           ///< a second texture coordinate set
   std::span<const glm::vec4> colors;    ///< linear RGBA
   std::span<const glm::vec4> tangents;  ///< world-space unit tangent, bitangent sign in w

@@ -63,7 +63,7 @@ bool Geometry::intersect(uint32_t prim, const PreparedRay& pr, Hit& hit) const {
       return false;
   }
   if (!hit.is_closer(t, prim)) return false;
-  hit = {t, prim, 0.f, 0.f};
+  hit.record(t, prim, 0.f, 0.f);
   return true;
 }
 
@@ -72,7 +72,7 @@ bool Geometry::intersect_triangle_textbook(uint32_t prim, Vec3 p0, Vec3 p1, Vec3
   TriangleHit th;
   if (!intersect_triangle_mt(ray, p0, p1, p2, ray.tmin, next_float_up(hit.t), th)) return false;
   if (!hit.is_closer(th.t, prim)) return false;
-  hit = {th.t, prim, th.b1, th.b2};
+  hit.record(th.t, prim, th.b1, th.b2);
   return true;
 }
 
@@ -82,7 +82,7 @@ bool Geometry::intersect_unbounded(const Ray& ray, Hit& hit) const {
   for (uint32_t i = 0; i < plane_point.size(); ++i) {
     if (intersect_plane(ray, plane_point[i], plane_normal[i], ray.tmin, next_float_up(hit.t), t) &&
         hit.is_closer(t, plane_begin() + i)) {
-      hit = {t, plane_begin() + i, 0.f, 0.f};
+      hit.record(t, plane_begin() + i, 0.f, 0.f);
       found = true;
     }
   }
@@ -90,7 +90,7 @@ bool Geometry::intersect_unbounded(const Ray& ray, Hit& hit) const {
     if (intersect_quadric(ray, open_quadrics[i], ray.tmin, next_float_up(hit.t), t,
                           numerics == Numerics::kTextbook) &&
         hit.is_closer(t, open_quadric_begin() + i)) {
-      hit = {t, open_quadric_begin() + i, 0.f, 0.f};
+      hit.record(t, open_quadric_begin() + i, 0.f, 0.f);
       found = true;
     }
   }
@@ -109,6 +109,22 @@ uint32_t Geometry::material_of(uint32_t prim) const {
       return plane_material[prim - plane_begin()];
     case PrimKind::kUnboundedQuadric:
       return open_quadric_material[prim - open_quadric_begin()];
+  }
+  return 0;
+}
+
+uint32_t Geometry::object_of(uint32_t prim) const {
+  switch (kind(prim)) {
+    case PrimKind::kTriangle:
+      return tri_object[prim];
+    case PrimKind::kSphere:
+      return sphere_object[prim - sphere_begin()];
+    case PrimKind::kQuadric:
+      return quadric_object[prim - quadric_begin()];
+    case PrimKind::kPlane:
+      return plane_object[prim - plane_begin()];
+    case PrimKind::kUnboundedQuadric:
+      return open_quadric_object[prim - open_quadric_begin()];
   }
   return 0;
 }

@@ -108,7 +108,7 @@ class Geometry {
     // The tie rule needs hits at t == hit.t too, so test against the next float up.
     if (!intersect_triangle(ray, p0, p1, p2, next_float_up(hit.t), th)) return false;
     if (!(th.t > ray.ray.tmin) || !hit.is_closer(th.t, prim)) return false;
-    hit = {th.t, prim, th.b1, th.b2};
+    hit.record(th.t, prim, th.b1, th.b2);
     return true;
   }
 
@@ -130,6 +130,7 @@ class Geometry {
   /// as MikkTSpace does per face. False where there is none (no uvs, degenerate).
   bool tangent_frame(const Hit& hit, Vec3 n_shading, int uv_set, Vec3& tangent, float& sign) const;
   uint32_t material_of(uint32_t prim) const;
+  uint32_t object_of(uint32_t prim) const;
 
  private:
   bool intersect_triangle_textbook(uint32_t prim, Vec3 p0, Vec3 p1, Vec3 p2, const Ray& ray,

@@ -45,6 +45,10 @@ struct Material {
   bool thin_walled = false;
   /// Beer-Lambert absorption coefficient per unit length inside the object.
   Color absorption{0.f};
+  /// Nested dielectrics (Schmidt & Budge 2002): where media overlap, the one of
+  /// higher priority is the medium; a surface of lower priority inside it is no
+  /// interface. Equal priorities: the medium entered last.
+  int32_t priority = 0;
   SpecularModel specular_model = SpecularModel::kPhong;
   /// Index into Scene::textures multiplying ambient and diffuse, or -1.
   int32_t diffuse_texture = -1;
@@ -73,6 +77,8 @@ struct Material {
   std::optional<PbrParams> pbr;
 
   bool is_transmissive() const { return max_component(transmissive) > 0.f; }
+  /// A refracting solid: its inside is a medium the ray enters (thin walls are not).
+  bool is_medium() const { return is_transmissive() && !thin_walled; }
   bool is_emissive() const { return max_component(emission) > 0.f; }
   bool has_cutout() const { return alpha_mode != AlphaMode::kOpaque; }
   bool is_reflective() const { return max_component(reflective) > 0.f; }

@@ -25,7 +25,22 @@ struct RenderSettings {
   int spp = 1;
   Color background{0.f};
   Color ambient{0.f};
+  /// Shadow rays pass transmissive objects, filtered by each interface's kt
+  /// (Whitted's filtered shadows: no caustics), absorbed inside media.
   bool transmissive_shadows = false;
+  /// Fog (render.fog) on every ray segment outside the media: a segment of
+  /// length z keeps f of its radiance and gains (1 - f) x color, with OpenGL's
+  /// f = (end - z) / (end - start) clamped to [0, 1] (linear), e^(-d z) (exp),
+  /// e^(-(d z)^2) (exp2), or POV-Ray's ground fog (height): density d up to
+  /// `base` and d e^(-(y - base) / falloff) above it, integrated along the segment.
+  struct Fog {
+    enum class Mode : uint8_t { kNone, kLinear, kExp, kExp2, kHeight } mode = Mode::kNone;
+    float start = 0.f, end = 1.f;  ///< linear, in world units along the segment
+    float density = 0.f;           ///< exp, exp2, height: per world unit
+    float base = 0.f;              ///< height: world y below which the density is constant
+    float falloff = 1.f;           ///< height: the density falls by e over this height
+    Color color{0.5f};
+  } fog;
   /// Written instead of a pixel whose radiance came out NaN or infinite (counted
   /// and reported, never silent): magenta, which no lit scene produces by accident.
   Color error_color{1.f, 0.f, 1.f};

@@ -121,9 +121,10 @@ class JsonSceneLoader {
   }
 
   void render(const Json& j, const Ptr& p) {
-    r_.expect_object(j, p,
-                     {"max_depth", "min_contribution", "spp", "background", "ambient",
-                      "transmissive_shadows", "error_color", "exposure", "tonemap", "environment"});
+    r_.expect_object(
+        j, p,
+        {"max_depth", "min_contribution", "spp", "background", "ambient", "transmissive_shadows",
+         "error_color", "exposure", "tonemap", "environment", "fog"});
     RenderSettings& s = b_.scene().settings;
     if (const Json* v = JsonReader::find(j, "max_depth"))
       s.max_depth = static_cast<int>(r_.integer(*v, p + "/max_depth", 0, b_.limits().depth));
@@ -151,6 +152,56 @@ class JsonSceneLoader {
                     "'");
     }
     if (const Json* v = JsonReader::find(j, "environment")) environment(*v, p + "/environment");
+    if (const Json* v = JsonReader::find(j, "fog")) fog(*v, p + "/fog");
+  }
+
+  /// {"mode": "linear", "start", "end"} | {"mode": "exp" | "exp2", "density"} |
+  /// {"mode": "height", "density", "base", "falloff"}, each with an optional "color".
+  void fog(const Json& j, const Ptr& p) {
+    using Mode = RenderSettings::Fog::Mode;
+    RenderSettings::Fog& f = b_.scene().settings.fog;
+    if (!j.is_object()) r_.fail(p, "expected an object with a \"mode\"");
+    const Json* mode = JsonReader::find(j, "mode");
+    if (!mode) r_.fail(p, "missing required key 'mode'");
+    const std::string m = r_.string(*mode, p + "/mode");
+    auto required = [&](const char* key) -> const Json& {
+      const Json* v = JsonReader::find(j, key);
+      if (!v)
+        r_.fail(p, std::string("missing required key '") + key + "' for fog mode '" + m + "'");
+      return *v;
+    };
+    auto finite = [&](const char* key) {
+      const double v = r_.number(required(key), p + "/" + key);
+      if (!(std::abs(v) <= 3.4e38)) r_.fail(p + "/" + key, "expected a finite number");
+      return static_cast<float>(v);
+    };
+    auto density = [&] {
+      const double d = r_.non_negative(required("density"), p + "/density");
+      if (!(d <= 3.4e38)) r_.fail(p + "/density", "expected a density a float can hold");
+      return static_cast<float>(d);
+    };
+    if (m == "linear") {
+      r_.expect_object(j, p, {"mode", "start", "end", "color"});
+      f.mode = Mode::kLinear;
+      f.start = finite("start");
+      f.end = finite("end");
+      if (!(f.start >= 0.f)) r_.fail(p + "/start", "expected a distance >= 0");
+      if (!(f.end > f.start)) r_.fail(p + "/end", "expected a distance beyond 'start'");
+    } else if (m == "exp" || m == "exp2") {
+      r_.expect_object(j, p, {"mode", "density", "color"});
+      f.mode = m == "exp" ? Mode::kExp : Mode::kExp2;
+      f.density = density();
+    } else if (m == "height") {
+      r_.expect_object(j, p, {"mode", "density", "base", "falloff", "color"});
+      f.mode = Mode::kHeight;
+      f.density = density();
+      f.base = finite("base");
+      f.falloff = finite("falloff");
+      if (!(f.falloff > 0.f)) r_.fail(p + "/falloff", "expected a height > 0");
+    } else {
+      r_.fail(p + "/mode", "expected 'linear', 'exp', 'exp2' or 'height', got '" + m + "'");
+    }
+    if (const Json* v = JsonReader::find(j, "color")) f.color = r_.color(*v, p + "/color");
   }
 
   /// "sky.exr", or {"file", "rotation_deg", "intensity"}.
@@ -173,6 +224,31 @@ class JsonSceneLoader {
   }
 
   // ---- materials and lights -----------------------------------------------
+  /// "absorption" (sigma_a per unit length), or glTF KHR_materials_volume's
+  /// "attenuation_color" and "attenuation_distance": sigma_a = -ln(c) / d.
+  void volume(const Json& m, const Ptr& mp, Material& mat) {
+    const Json* absorption = JsonReader::find(m, "absorption");
+    const Json* color = JsonReader::find(m, "attenuation_color");
+    const Json* distance = JsonReader::find(m, "attenuation_distance");
+    if (absorption && (color || distance))
+      r_.fail(mp + "/absorption",
+              "give either 'absorption' or 'attenuation_color' with 'attenuation_distance', not "
+              "both");
+    if (absorption) mat.absorption = r_.color_or_number(*absorption, mp + "/absorption");
+    if (color || distance) {
+      if (!color) r_.fail(mp, "'attenuation_distance' needs 'attenuation_color'");
+      if (!distance) r_.fail(mp, "'attenuation_color' needs 'attenuation_distance'");
+      const Color c = r_.color(*color, mp + "/attenuation_color");
+      for (size_t i = 0; i < 3; ++i)
+        if (!(c[static_cast<int>(i)] > 0.f && c[static_cast<int>(i)] <= 1.f))
+          r_.fail(JsonReader::child(mp + "/attenuation_color", i),
+                  "expected a share of light in (0, 1] left after 'attenuation_distance'");
+      const double d = r_.positive(*distance, mp + "/attenuation_distance");
+      if (!(d <= 3.4e38)) r_.fail(mp + "/attenuation_distance", "expected a finite distance");
+      mat.absorption = -glm::log(c) / static_cast<float>(d);
+    }
+  }
+
   void materials(const Json& j, const Ptr& p) {
     if (!j.is_object()) r_.fail(p, "expected an object mapping names to materials");
     for (auto it = j.begin(); it != j.end(); ++it) {
@@ -181,7 +257,8 @@ class JsonSceneLoader {
       r_.expect_object(
           m, mp,
           {"ambient", "diffuse", "specular", "shininess", "reflective", "transmissive", "ior",
-           "fresnel", "specular_model", "diffuse_texture", "diffuse_checker", "emission"});
+           "fresnel", "specular_model", "diffuse_texture", "diffuse_checker", "emission",
+           "priority", "absorption", "attenuation_color", "attenuation_distance"});
       Material mat = default_material();
       mat.name = it.key();
       if (const Json* v = JsonReader::find(m, "diffuse"))
@@ -203,6 +280,9 @@ class JsonSceneLoader {
         mat.fresnel = r_.boolean(*v, mp + "/fresnel");
       if (const Json* v = JsonReader::find(m, "emission"))
         mat.emission = r_.color(*v, mp + "/emission");
+      if (const Json* v = JsonReader::find(m, "priority"))
+        mat.priority = static_cast<int32_t>(r_.integer(*v, mp + "/priority", -1000000, 1000000));
+      volume(m, mp, mat);
       if (const Json* v = JsonReader::find(m, "specular_model")) {
         std::string s = r_.string(*v, mp + "/specular_model");
         if (s == "phong")

@@ -156,6 +156,10 @@ void load_nff(SceneBuilder& b, const std::string& path, const DMat4& xf, bool to
   if (in.done()) throw InputError(path + ": empty file (expected an NFF scene)");
   std::vector<LightSpec> lights;
   uint32_t material = 0;
+  // NFF has no objects: the polygons that follow one 'f' line, up to the next
+  // primitive of another kind, are one object, so that a glass gear's faces
+  // are one medium to enter and leave (render/interfaces.h).
+  uint32_t polygon_object = kNewObject;
   bool have_view = false;
   CameraSpec cam;
   int width = 512, height = 512;
@@ -170,7 +174,10 @@ void load_nff(SceneBuilder& b, const std::string& path, const DMat4& xf, bool to
     if (glm::determinant(DMat3(xf)) < 0)
       for (glm::uvec3& t : tris) std::swap(t.y, t.z);
     const uint32_t mats[1] = {material};
-    b.add_mesh(world, tris, wn, mats);
+    if (polygon_object == kNewObject) polygon_object = b.new_object();
+    MeshExtras extras;
+    extras.object = polygon_object;
+    b.add_mesh(world, tris, wn, {}, mats, extras);
   };
   while (!in.done()) {
     const std::string_view w = in.word();
@@ -223,7 +230,9 @@ void load_nff(SceneBuilder& b, const std::string& path, const DMat4& xf, bool to
       m.transmissive = Color(static_cast<float>(std::max(0.0, t)));
       m.ior = t > 0 && ior > 0 ? static_cast<float>(ior) : 1.f;
       material = b.add_material(m);
+      polygon_object = kNewObject;
     } else if (w == "c") {
+      polygon_object = kNewObject;
       const DVec3 base = in.vec3("the cylinder base");
       const double br = in.number("the base radius");
       const DVec3 apex = in.vec3("the cylinder apex");
@@ -233,6 +242,7 @@ void load_nff(SceneBuilder& b, const std::string& path, const DMat4& xf, bool to
       if (std::fabs(br) == 0 && std::fabs(ar) == 0) in.fail("cylinder or cone with zero radii");
       add_cone(b, xf, base, apex - base, std::fabs(br), std::fabs(ar), false, material);
     } else if (w == "s") {
+      polygon_object = kNewObject;
       const DVec3 c = in.vec3("the sphere centre");
       const double r = std::fabs(in.number("the sphere radius"));
       if (!(r > 0)) in.fail("sphere with radius 0");

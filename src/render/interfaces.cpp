@@ -1,0 +1,144 @@
+#include "render/interfaces.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace whitted {
+
+namespace {
+
+struct Side {
+  uint32_t object;
+  uint32_t material;
+  bool entering;
+};
+
+MediumStack enter(const MediumStack& m, const Material& mat, const Side& side) {
+  return m.entered(side.object, mat.ior, side.material, mat.priority);
+}
+
+/// Leaving a solid the ray never entered changes nothing: the ray tunnelled
+/// in through a gap below the float resolution, or the surface belongs to a
+/// medium of lower priority that was never the medium (N9, N19).
+MediumStack leave(const MediumStack& m, const Side& side) {
+  return m.contains(side.object) ? m.left(side.object) : m;
+}
+
+/// Both surfaces entered at once: the lower priority first, so the higher one
+/// is the medium; at equal priority the lower index first (the denser medium is
+/// taken as the inner one), then the object order, so that the file's order
+/// decides only between two media that are alike.
+bool enters_first(const Material& a, uint32_t object_a, const Material& b, uint32_t object_b) {
+  if (a.priority != b.priority) return a.priority < b.priority;
+  if (a.ior != b.ior) return a.ior < b.ior;
+  return object_a < object_b;
+}
+
+Vec3 merged_error(const SurfaceInfo& a, const SurfaceInfo& b) {
+  return glm::max(a.p_error, b.p_error) + glm::abs(a.p - b.p);
+}
+
+}  // namespace
+
+float InterfaceResolver::coincidence_window(const Ray& ray, const SurfaceInfo& s, float t) {
+  const float len = glm::length(ray.dir);
+  const float offset = glm::dot(glm::abs(s.n_outward), s.p_error);
+  const float cos_theta = std::abs(glm::dot(ray.dir, s.n_outward)) / len;
+  const float along = 2.f * offset / std::max(cos_theta, 1e-2f);
+  // Plus a few ulps of t, so that two surfaces computed with no error bound
+  // (textbook numerics) are still found when they coincide exactly.
+  return along / len + 4.f * (next_float_up(t) - t);
+}
+
+Crossing InterfaceResolver::resolve(const Ray& ray, const Hit& hit, const SurfaceInfo& s,
+                                    const MediumStack& media, uint64_t* queries) const {
+  Crossing c;
+  c.hit = hit;
+  c.surface = s;
+  c.t_far = hit.t;
+  const Side first{s.object, s.material, glm::dot(ray.dir, s.n_outward) < 0.f};
+  bool has_second = false;
+  Side second{};
+  Hit h2{0.f};
+  SurfaceInfo s2{};
+  if (queries_) {
+    if (queries) ++*queries;
+    const Ray q{ray.org, ray.dir, next_float_down(hit.t),
+                hit.t + coincidence_window(ray, s, hit.t)};
+    h2 = Hit{q.tmax};
+    h2.skip = hit.prim;
+    if (q.tmax > hit.t && intersector_.intersect(q, h2)) {
+      s2 = intersector_.geometry().surface(q, h2);
+      if (!materials_[s2.material].is_medium()) {
+        // An opaque or thin surface at the same place is what the ray meets,
+        // whichever of the two the structure returned.
+        c.hit = h2;
+        c.surface = s2;
+        c.surface.p_error = merged_error(s, s2);
+        c.after = media;
+        c.n1 = c.n2 = media.current_ior();
+        c.t_far = std::max(hit.t, h2.t);
+        c.coincident = true;
+        return c;
+      }
+      if (s2.object != s.object) {
+        has_second = true;
+        second = {s2.object, s2.material, glm::dot(ray.dir, s2.n_outward) < 0.f};
+      }
+    }
+  }
+
+  // The camera may start inside a solid: with no medium recorded, leaving one
+  // means the ray was in it.
+  MediumStack before = media;
+  if (media.size() == 0) {
+    const bool first_out = !first.entering, second_out = has_second && !second.entering;
+    if (first_out && second_out) {
+      const Material &a = materials_[first.material], &b = materials_[second.material];
+      const bool a_first = enters_first(a, first.object, b, second.object);
+      before = enter(before, a_first ? a : b, a_first ? first : second);
+      before = enter(before, a_first ? b : a, a_first ? second : first);
+    } else if (first_out) {
+      before = enter(before, materials_[first.material], first);
+    } else if (second_out) {
+      before = enter(before, materials_[second.material], second);
+    }
+  }
+
+  MediumStack after = before;
+  if (!has_second) {
+    after = first.entering ? enter(after, materials_[first.material], first) : leave(after, first);
+  } else {
+    // Leaving first, then entering in the canonical order: the same stack for
+    // either order of the two surfaces.
+    if (!first.entering) after = leave(after, first);
+    if (!second.entering) after = leave(after, second);
+    const Material &a = materials_[first.material], &b = materials_[second.material];
+    if (first.entering && second.entering) {
+      const bool a_first = enters_first(a, first.object, b, second.object);
+      after = enter(after, a_first ? a : b, a_first ? first : second);
+      after = enter(after, a_first ? b : a, a_first ? second : first);
+    } else if (first.entering) {
+      after = enter(after, a, first);
+    } else if (second.entering) {
+      after = enter(after, b, second);
+    }
+    c.coincident = true;
+    c.t_far = std::max(hit.t, h2.t);
+    const uint32_t in = before.current_object();
+    const bool shade_second =
+        in == second.object || (in != first.object && after.current_object() == second.object);
+    if (shade_second) {
+      c.hit = h2;
+      c.surface = s2;
+    }
+    c.surface.p_error = merged_error(s, s2);
+  }
+  c.after = after;
+  c.n1 = before.current_ior();
+  c.n2 = after.current_ior();
+  c.real = before.current_object() != after.current_object();
+  return c;
+}
+
+}  // namespace whitted
