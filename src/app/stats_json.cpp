@@ -43,6 +43,9 @@ std::string render_stats_json(const std::string& scene_path, const Scene& scene,
                {"refraction", c.of(RayKind::kRefraction)},
                {"total", c.total()}};
   j["hits"] = {{"camera", c.camera_hits}, {"shadow_cache", c.shadow_cache_hits}};
+  // Medium surfaces (render/interfaces.h): coincident-surface queries, and
+  // surfaces passed as no interface.
+  j["interfaces"] = {{"queries", c.interface_queries}, {"false_hits", c.false_hits}};
   j["deepest_depth"] = c.deepest;
   j["mrays_per_s"] = mrays_per_second(r);
   json off = json::array();
