@@ -66,6 +66,7 @@ add_library(whitted_core STATIC
   stress/n09_media.cpp
   stress/n13_far_origin.cpp
   stress/n15_scale.cpp
+  stress/n19_interfaces.cpp
   scene/builder.cpp
   scene/geometry.cpp
   scene/limits.cpp

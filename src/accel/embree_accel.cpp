@@ -243,9 +243,12 @@ bool embree_can_trace(const Ray& ray) {
 }  // namespace
 
 float EmbreeAccel::start(const Ray& ray) const {
-  if (config_.self_epsilon <= 0) return ray.tmin;
+  // Our rays are open at tmin (a walk past a surface continues from its t);
+  // Embree's tnear is inclusive, so a positive tmin starts one float later.
+  const float tmin = ray.tmin > 0.f ? next_float_up(ray.tmin) : ray.tmin;
+  if (config_.self_epsilon <= 0) return tmin;
   const float reach = static_cast<float>(config_.self_epsilon) * max_component(abs(ray.org));
-  return std::max(ray.tmin, reach / glm::length(ray.dir));
+  return std::max(tmin, reach / glm::length(ray.dir));
 }
 
 bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {

@@ -16,8 +16,8 @@ namespace whitted {
 
 CLI::App* add_stress_command(CLI::App& app, StressArgs& a) {
   CLI::App* cmd = app.add_subcommand(
-      "stress", "Run the numerical stress suite (NUMERICS.md N1-N18) and print its table");
-  cmd->add_option("tests", a.tests, "Tests to run (N1 ... N18; default: all)");
+      "stress", "Run the numerical stress suite (NUMERICS.md N1-N19) and print its table");
+  cmd->add_option("tests", a.tests, "Tests to run (N1 ... N19; default: all)");
   cmd->add_option("--size", a.size, "quick (CI sizes) or full (the spec's sizes)")
       ->check(CLI::IsMember({"quick", "full"}))
       ->default_val(a.size);
@@ -37,7 +37,7 @@ int run_stress(const StressArgs& a) {
   for (const std::string& name : a.tests) {
     const bool known = std::any_of(stress_tests().begin(), stress_tests().end(),
                                    [&](const StressTest& t) { return name == t.id; });
-    if (!known) throw InputError("stress: unknown test '" + name + "' (expected N1 ... N18)");
+    if (!known) throw InputError("stress: unknown test '" + name + "' (expected N1 ... N19)");
   }
   StressContext ctx;
   ctx.size = a.size == "full" ? StressSize::kFull : StressSize::kQuick;

@@ -63,8 +63,12 @@ Crossing InterfaceResolver::resolve(const Ray& ray, const Hit& hit, const Surfac
   SurfaceInfo s2{};
   if (queries_) {
     if (queries) ++*queries;
-    const Ray q{ray.org, ray.dir, next_float_down(hit.t),
-                hit.t + coincidence_window(ray, s, hit.t)};
+    // Over the window on both sides of the hit, but not behind the ray's own
+    // start (the surface it left): a structure that computes t in its own
+    // arithmetic (Embree) may put the second surface a few ulps before the first.
+    const float window = coincidence_window(ray, s, hit.t);
+    const float from = std::min(next_float_down(hit.t), std::max(ray.tmin, hit.t - window));
+    const Ray q{ray.org, ray.dir, from, hit.t + window};
     h2 = Hit{q.tmax};
     h2.skip = hit.prim;
     if (q.tmax > hit.t && intersector_.intersect(q, h2)) {

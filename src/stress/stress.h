@@ -1,5 +1,5 @@
 #pragma once
-// The numerical stress suite of NUMERICS.md (N1-N18): each test measures counts
+// The numerical stress suite of NUMERICS.md (N1-N19): each test measures counts
 // or errors for the robust paths, their textbook baselines and Embree, and
 // reports one row per (variant, structure) against the spec's threshold.
 
@@ -13,7 +13,7 @@ namespace whitted {
 enum class StressSize { kQuick, kFull };
 
 struct StressRow {
-  std::string test;       ///< N1 ... N18
+  std::string test;       ///< N1 ... N19
   std::string variant;    ///< robust, rtg6, textbook, mt+eps, embree, embree-robust, ...
   std::string structure;  ///< list, bvh, ... or "-" for primitive-level tests
   std::string metric;     ///< what `measured` counts
@@ -48,7 +48,7 @@ struct StressTest {
   void (*run)(StressContext&);
 };
 
-/// Every test, N1 to N18 in order.
+/// Every test, N1 to N19 in order.
 std::span<const StressTest> stress_tests();
 
 // One function per test, each in the file of its hazard.
@@ -70,6 +70,7 @@ void stress_n15(StressContext&);
 void stress_n16(StressContext&);
 void stress_n17(StressContext&);
 void stress_n18(StressContext&);
+void stress_n19(StressContext&);
 
 /// The fixed-width table `whitted stress` prints.
 std::string format_stress_table(std::span<const StressRow> rows);

@@ -22,6 +22,7 @@ std::span<const StressTest> stress_tests() {
       {"N16", "thin shells", stress_n16},
       {"N17", "degenerate triangle injection", stress_n17},
       {"N18", "axis-aligned rays on lattice planes", stress_n18},
+      {"N19", "coincident interfaces", stress_n19},
   };
   return kTests;
 }
