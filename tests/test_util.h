@@ -39,4 +39,7 @@ Scene load_scene_text(const std::string& json);
 
 std::string source_path(const std::string& relative);
 
+/// Standard base64 (RFC 4648), for glTF data URIs built in tests.
+std::string base64(const std::string& bytes);
+
 }  // namespace whitted::test

@@ -237,7 +237,7 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
       ->delimiter(',');
   cmd->add_option("--plan-off", a.plan_off,
                   "Switch RenderPlan skips off to measure them: shadow-rays, back-lights, "
-                  "reflection, refraction, brute-force, shadow-cache, interfaces, fog, or all "
+                  "reflection, refraction, brute-force, shadow-cache, fog, or all "
                   "(comma-separated)");
   cmd->add_option("--numerics", a.numerics,
                   "Intersection and spawn arithmetic: robust (default), rtg6 (integer-ulp "

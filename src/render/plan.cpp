@@ -78,8 +78,7 @@ RenderPlan make_plan(const Scene& scene, const std::string& requested_accel,
   plan.zero_weight_refraction = secondary && !switches.on(Skip::kRefraction);
   // Shadow rays track media too when they pass transmissive objects.
   plan.interfaces =
-      (plan.refraction || scene.settings.transmissive_shadows) &&
-      (plan.medium_objects >= 2 || (plan.medium_objects >= 1 && !switches.on(Skip::kInterfaces)));
+      (plan.refraction || scene.settings.transmissive_shadows) && plan.medium_objects >= 2;
   plan.segment_walk = plan.interfaces || plan.has_fog || !switches.on(Skip::kFog);
   plan.accel = requested_accel;
   if (switches.on(Skip::kBruteForce) && g.bounded_count() < kMinPrimitivesForStructure &&
@@ -117,12 +116,12 @@ std::string RenderPlan::describe() const {
        accel_reason.empty() ? "structure: " + accel : "list: " + accel_reason);
   line(Skip::kShadowCache, shadow_cache && shadow_rays,
        "a shadow ray first tests the primitive that last occluded its light in this tile");
-  line(Skip::kInterfaces, !interfaces,
-       interfaces ? std::to_string(medium_objects) +
-                        " media: coincident surfaces and priorities resolved at each medium hit"
-                  : "fewer than two media: every medium surface is an interface");
   line(Skip::kFog, !segment_walk,
-       has_fog ? "fog on every segment outside the media" : "no fog: no fog code");
+       std::string(has_fog ? "fog on every segment outside the media" : "no fog: no fog code") +
+           (interfaces ? "; " + std::to_string(medium_objects) +
+                             " media: coincident surfaces and priorities resolved at each "
+                             "medium hit"
+                       : ""));
   return o.str();
 }
 

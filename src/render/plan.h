@@ -19,19 +19,16 @@ enum class Skip : uint8_t {
                  ///< the whole refraction path and a refraction ray at every hit
   kBruteForce,   ///< no structure below kMinPrimitivesForStructure; off: the one asked for
   kShadowCache,  ///< a shadow ray first tests the light's last occluder; off: always traversed
-  kInterfaces,   ///< no medium interface queries unless two media can meet; off: at every
-                 ///< medium hit (render/interfaces.h)
   kFog,          ///< no fog code without fog; off: the segment walk for every ray
   kCount,
 };
 
 inline constexpr std::array<const char*, size_t(Skip::kCount)> kSkipNames = {
-    "shadow-rays", "back-lights",  "reflection", "refraction",
-    "brute-force", "shadow-cache", "interfaces", "fog"};
+    "shadow-rays", "back-lights", "reflection", "refraction", "brute-force", "shadow-cache", "fog"};
 
 /// Which skips may be applied (all, unless switched off).
 struct PlanSwitches {
-  std::array<bool, size_t(Skip::kCount)> enabled{true, true, true, true, true, true, true, true};
+  std::array<bool, size_t(Skip::kCount)> enabled{true, true, true, true, true, true, true};
   bool on(Skip s) const { return enabled[size_t(s)]; }
   /// "reflection,back-lights" or "all"; throws InputError naming the option.
   static PlanSwitches parse_off(const std::string& list);
@@ -56,6 +53,8 @@ struct RenderPlan {
   bool has_fog = false;
   /// Media can meet (two medium objects or more): each medium hit asks for a
   /// coincident second surface and false hits are passed (render/interfaces.h).
+  /// Not a skip: with one medium the query could still find an opaque surface
+  /// touching it and change the image, so it is the scene's property, not a switch.
   bool interfaces = false;
   /// Rays walk their segments (false hits, absorption and fog per segment).
   bool segment_walk = false;

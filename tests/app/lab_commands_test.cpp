@@ -80,7 +80,7 @@ TEST(StressCommand, RunsTheChosenTestsAndWritesEveryRow) {
   EXPECT_TRUE(textbook_failed);
   // N3 writes its reference picture (O = 0) for every variant, acne marked.
   EXPECT_TRUE(fs::exists(fs::path(images) / "N3-acne-robust-S_1_O_0.png"));
-  EXPECT_EQ(test::run_whitted({"stress", "N19"}).exit_code, kExitBadInput);
+  EXPECT_EQ(test::run_whitted({"stress", "N20"}).exit_code, kExitBadInput);
   EXPECT_EQ(test::run_whitted({"stress", "--size", "huge"}).exit_code, kExitBadInput);
 }
 

@@ -6,12 +6,14 @@
 #include "render/interfaces.h"
 
 #include "accel/accelerator.h"
+#include "image/image_io.h"
 #include "render/optics.h"
 #include "render/renderer.h"
 #include "scene/builder.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -349,6 +351,94 @@ TEST(Interfaces, ShadowRaysThroughNestedMediaFollowThePriorityRule) {
   // is the medium now: an interface, kt 0.8), leaves water inside the ice (no
   // interface), leaves ice into air (kt 0.8).
   EXPECT_NEAR(f.at(1, 1).r, 0.5 * 0.8 * 0.8, 1e-6);
+}
+
+/// A glTF file: a white floor quad (y = 0, 4 x 4) under an orange glass quad
+/// (y = 1, 2 x 2, KHR_materials_transmission), lit straight down by a
+/// directional light, seen from above by an orthographic camera.
+std::string glass_over_floor_gltf() {
+  using nlohmann::json;
+  std::string buf;
+  auto floats = [&](std::initializer_list<float> v) {
+    for (float f : v) buf.append(reinterpret_cast<const char*>(&f), sizeof f);
+  };
+  floats({-2, 0, -2, 2, 0, -2, 2, 0, 2, -2, 0, 2});  // floor, up
+  floats({-1, 1, -1, 1, 1, -1, 1, 1, 1, -1, 1, 1});  // glass, up
+  for (uint16_t i : {0, 2, 1, 0, 3, 2}) buf.append(reinterpret_cast<const char*>(&i), sizeof i);
+  json d;
+  d["asset"] = {{"version", "2.0"}};
+  d["extensionsUsed"] = {"KHR_materials_transmission", "KHR_lights_punctual"};
+  d["buffers"] =
+      json::array({{{"byteLength", buf.size()},
+                    {"uri", "data:application/octet-stream;base64," + test::base64(buf)}}});
+  d["bufferViews"] = json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+                                  {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 48}},
+                                  {{"buffer", 0}, {"byteOffset", 96}, {"byteLength", 12}}});
+  d["accessors"] =
+      json::array({{{"bufferView", 0},
+                    {"componentType", 5126},
+                    {"count", 4},
+                    {"type", "VEC3"},
+                    {"min", {-2, 0, -2}},
+                    {"max", {2, 0, 2}}},
+                   {{"bufferView", 1},
+                    {"componentType", 5126},
+                    {"count", 4},
+                    {"type", "VEC3"},
+                    {"min", {-1, 1, -1}},
+                    {"max", {1, 1, 1}}},
+                   {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}});
+  d["materials"] = json::array(
+      {{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0}}}},
+       {{"pbrMetallicRoughness",
+         {{"baseColorFactor", {1, 0.5, 0.25, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 0}}},
+        {"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1}}}}}}});
+  d["meshes"] = json::array(
+      {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 2}, {"material", 0}}}}},
+       {{"primitives", {{{"attributes", {{"POSITION", 1}}}, {"indices", 2}, {"material", 1}}}}}});
+  d["extensions"] = {
+      {"KHR_lights_punctual", {{"lights", {{{"type", "directional"}, {"intensity", 2}}}}}}};
+  // The light node points its -z down; the camera node looks down too.
+  const double q = std::sqrt(0.5);
+  d["cameras"] = json::array(
+      {{{"type", "orthographic"},
+        {"orthographic", {{"xmag", 2.5}, {"ymag", 2.5}, {"znear", 0.1}, {"zfar", 100}}}}});
+  d["nodes"] = json::array(
+      {{{"mesh", 0}},
+       {{"mesh", 1}},
+       {{"rotation", {-q, 0, 0, q}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
+       {{"rotation", {-q, 0, 0, q}}, {"translation", {0, 5, 0}}, {"camera", 0}}});
+  d["scenes"] = json::array({{{"nodes", {0, 1, 2, 3}}}});
+  d["scene"] = 0;
+  return d.dump();
+}
+
+TEST(Interfaces, TransmissiveShadowsFromTheCommandLineOnAGltfFile) {
+  test::TempDir dir;
+  const std::string scene = dir.write("glass.gltf", glass_over_floor_gltf());
+  // The floor under the glass, seen past the glass quad's edge: the camera
+  // sees the floor at x in (1, 2) directly, where the glass's shadow does not
+  // fall, and under the glass through it.
+  auto render_with = [&](std::vector<std::string> extra) {
+    const std::string out = dir.file("out" + std::to_string(extra.size()) + ".exr");
+    std::vector<std::string> args = {"render", scene,       "-o",   out,           "--width",
+                                     "20",     "--height",  "20",   "--max-depth", "4",
+                                     "-q",     "--tonemap", "clamp"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::AppRun run = test::run_whitted(args);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    return read_image(out);
+  };
+  const ImageData off = render_with({});
+  const ImageData on = render_with({"--transmissive-shadows"});
+  ASSERT_EQ(off.pixels.size(), on.pixels.size());
+  // The centre pixel looks through the glass at the floor in its shadow: black
+  // without, lit through the orange glass with (red > green > blue).
+  const size_t centre = (10 * 20 + 10) * static_cast<size_t>(on.channels);
+  EXPECT_LT(off.pixels[centre], 0.05f);
+  EXPECT_GT(on.pixels[centre], 0.2f);
+  EXPECT_GT(on.pixels[centre], on.pixels[centre + 1]);
+  EXPECT_GT(on.pixels[centre + 1], on.pixels[centre + 2]);
 }
 
 }  // namespace

@@ -16,8 +16,9 @@ namespace {
 
 /// The tests whose baselines must show the hazard at quick size (N5, N17 and
 /// N18 have robust rows only, apart from Embree, which is reported).
-const std::set<std::string> kBaselineMustFail = {"N1", "N2",  "N3",  "N4",  "N6",  "N7",  "N8",
-                                                 "N9", "N11", "N12", "N13", "N14", "N15", "N16"};
+const std::set<std::string> kBaselineMustFail = {"N1",  "N2",  "N3",  "N4",  "N6",
+                                                 "N7",  "N8",  "N9",  "N11", "N12",
+                                                 "N13", "N14", "N15", "N16", "N19"};
 
 class StressSuite : public testing::TestWithParam<StressTest> {};
 
