@@ -300,8 +300,14 @@ Color WhittedIntegrator<kCount>::walk(const Ray& ray, Hit hit, bool found, int d
     }
     if (!found) return out + through * miss(ray);
     if (layer >= 64) return out;
+    const Material& m = scene_.materials[intersector_.geometry().material_of(hit.prim)];
+    const bool medium = plan_.interfaces && m.is_medium();
+    if (!medium && !m.has_cutout() && (!cull_back || m.double_sided)) {
+      // The common case: an opaque surface, shaded whole (its surface computed once, in shade).
+      if (depth == 1 && !counted) ++ctx.counters.camera_hits;
+      return out + through * shade(ray, hit, depth, weight * through, travelled, media, ctx);
+    }
     const SurfaceInfo s = intersector_.geometry().surface(r, hit);
-    const Material& m = scene_.materials[s.material];
     float a = 1.f;
     if (cull_back && !m.double_sided && glm::dot(ray.dir, s.n_outward) > 0.f) {
       a = 0.f;
@@ -309,7 +315,7 @@ Color WhittedIntegrator<kCount>::walk(const Ray& ray, Hit hit, bool found, int d
       a = coverage_at(m, ray, hit, s, travelled);
       if (m.alpha_mode == AlphaMode::kMask) a = a >= m.alpha_cutoff ? 1.f : 0.f;
     }
-    if (a > 0.f && plan_.interfaces && m.is_medium()) {
+    if (a > 0.f && medium) {
       const Crossing c = resolver_.resolve(r, hit, s, media, &ctx.counters.interface_queries);
       if (!c.real) {
         // No interface: on through the lower-priority medium, as if missed.
