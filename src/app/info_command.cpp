@@ -40,6 +40,7 @@ std::string material_role(const Material& m) {
                   : m.is_reflective() ? "reflective"
                                       : "diffuse";
   if (m.pbr) r += m.pbr->metallic >= 1.f ? " (glTF metal)" : " (glTF)";
+  if (m.is_medium() && m.priority != 0) r += ", priority " + std::to_string(m.priority);
   if (max_component(m.absorption) > 0.f) r += ", absorbing";
   return r;
 }
