@@ -39,22 +39,23 @@ void user_bounds(const RTCBoundsFunctionArguments* args) {
   *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0.f, b.hi.x, b.hi.y, b.hi.z, 0.f};
 }
 
-/// The intersection context of a query that must not return one primitive
-/// (Hit::skip): Embree's context filter drops it among its triangles, and our
-/// user geometry reads it here.
+/// The intersection context of a query that must not return one object's
+/// primitives (Hit::skip_object): Embree's context filter drops them among its
+/// triangles and native spheres, and our user geometry reads it here.
 struct SkipContext {
   RTCIntersectContext base;
-  unsigned geom_id;
-  unsigned prim_id;
+  const Geometry* geometry;
+  const uint32_t* first_prim;  ///< global id of primID 0, per geometry id
+  uint32_t object;
 };
 
 void skip_filter(const RTCFilterFunctionNArguments* args) {
   const auto* ctx = reinterpret_cast<const SkipContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
-    if (RTCHitN_geomID(args->hit, args->N, i) == ctx->geom_id &&
-        RTCHitN_primID(args->hit, args->N, i) == ctx->prim_id)
-      args->valid[i] = 0;
+    const unsigned geom = RTCHitN_geomID(args->hit, args->N, i);
+    const uint32_t prim = ctx->first_prim[geom] + RTCHitN_primID(args->hit, args->N, i);
+    if (ctx->geometry->object_of(prim) == ctx->object) args->valid[i] = 0;
   }
 }
 
@@ -64,10 +65,8 @@ void user_intersect(const RTCIntersectFunctionNArguments* args) {
   auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
   const Ray ray = to_ray(rh->ray);
   Hit h{rh->ray.tfar};
-  if (args->context->filter == skip_filter) {
-    const auto* ctx = reinterpret_cast<const SkipContext*>(args->context);
-    if (ctx->geom_id == args->geomID) h.skip = ud->first_prim + ctx->prim_id;
-  }
+  if (args->context->filter == skip_filter)
+    h.skip_object = reinterpret_cast<const SkipContext*>(args->context)->object;
   if (!ud->geometry->intersect(ud->first_prim + args->primID, ray, h)) return;
   rh->ray.tfar = h.t;
   rh->hit.u = rh->hit.v = 0.f;
@@ -125,8 +124,7 @@ EmbreeAccel& EmbreeAccel::operator=(EmbreeAccel&& o) noexcept {
   device_ = std::exchange(o.device_, nullptr);
   scene_ = std::exchange(o.scene_, nullptr);
   for (int i = 0; i < 3; ++i) geom_first_prim_[i] = o.geom_first_prim_[i];
-  sphere_begin_ = o.sphere_begin_;
-  quadric_begin_ = o.quadric_begin_;
+  geometry_ = o.geometry_;
   boxes_ = std::move(o.boxes_);
   sphere_buffer_ = std::move(o.sphere_buffer_);
   user_data_ = std::move(o.user_data_);
@@ -195,8 +193,7 @@ void EmbreeAccel::build(const Geometry& g, std::span<const Aabb> boxes,
     rtcAttachGeometryByID(scene_, geom, id);
     rtcReleaseGeometry(geom);
   };
-  sphere_begin_ = g.sphere_begin();
-  quadric_begin_ = g.quadric_begin();
+  geometry_ = &g;
   const uint32_t spheres = g.quadric_begin() - g.sphere_begin();
   if (spheres > 0) {
     geom_first_prim_[kSphereGeom] = g.sphere_begin();
@@ -255,12 +252,11 @@ bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {
   if (!scene_ || !embree_can_trace(ray) || std::isnan(hit.t)) return false;
   SkipContext ctx{};
   rtcInitIntersectContext(&ctx.base);
-  if (hit.skip != kNoPrimitive) {
+  if (hit.skip_object != kNoPrimitive) {
     ctx.base.filter = skip_filter;
-    ctx.geom_id = hit.skip >= quadric_begin_  ? kQuadricGeom
-                  : hit.skip >= sphere_begin_ ? kSphereGeom
-                                              : kTriangleGeom;
-    ctx.prim_id = hit.skip - geom_first_prim_[ctx.geom_id];
+    ctx.geometry = geometry_;
+    ctx.first_prim = geom_first_prim_;
+    ctx.object = hit.skip_object;
   }
   RTCRayHit rh;
   rh.ray = {ray.org.x, ray.org.y, ray.org.z, start(ray), ray.dir.x, ray.dir.y,

@@ -65,8 +65,8 @@ class EmbreeAccel {
   Config config_;
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* scene_ = nullptr;
-  uint32_t geom_first_prim_[3] = {0, 0, 0};        ///< global id of primID 0, per geometry id
-  uint32_t sphere_begin_ = 0, quadric_begin_ = 0;  ///< which geometry a global id is in
+  uint32_t geom_first_prim_[3] = {0, 0, 0};  ///< global id of primID 0, per geometry id
+  const Geometry* geometry_ = nullptr;       ///< the one built over (the interface query's filter)
   std::vector<Aabb> boxes_;
   std::vector<float> sphere_buffer_;  ///< x, y, z, r per sphere (native spheres)
   std::unique_ptr<UserData[]> user_data_;

@@ -35,16 +35,17 @@ inline double height_fog_depth(double density, double base, double falloff, doub
       c = cross;
     }
   }
-  const double ya = std::max(y0 + a * dy, base);
-  const double at_a = density * std::exp(-(ya - base) / h);
   const double k = dy / h;  // the density decays by e^(-k) per unit of s
   const double length = c - a;
-  if (std::abs(k * length) < 1e-6 && std::isfinite(length)) {
-    depth += at_a * length;
-  } else if (k > 0.0) {
-    depth += at_a / k * (std::isfinite(length) ? -std::expm1(-k * length) : 1.0);
-  } else if (k < 0.0) {
-    depth += at_a / k * (-std::expm1(-k * length));  // finite: the segment ends at the base
+  // Integrated from the end where the density is highest (the lower one), so
+  // the exponentials only shrink: no 0 x inf however many falloffs it spans.
+  const double low = k >= 0.0 ? a : c;
+  const double at_low = density * std::exp(-(std::max(y0 + low * dy, base) - base) / h);
+  if (std::isfinite(length) && std::abs(k * length) < 1e-6) {
+    depth += at_low * length;
+  } else if (k != 0.0) {
+    const double rest = std::isfinite(length) ? -std::expm1(-std::abs(k) * length) : 1.0;
+    depth += at_low / std::abs(k) * rest;
   } else {
     return INFINITY;  // level and infinite, above the base
   }
@@ -66,8 +67,9 @@ inline float fog_keep(const RenderSettings::Fog& fog, float base, Vec3 org, Vec3
       return std::clamp((fog.end - z) / span, 0.f, 1.f);
     }
     case Mode::kExp:
-      return std::exp(-fog.density * z);
+      return fog.density > 0.f ? std::exp(-fog.density * z) : 1.f;  // 0 x inf is no fog
     case Mode::kExp2: {
+      if (!(fog.density > 0.f)) return 1.f;
       const float dz = fog.density * z;
       return std::exp(-dz * dz);
     }

@@ -13,7 +13,10 @@ struct Side {
   bool entering;
 };
 
+/// Entering an object the ray is already inside changes nothing: a ray that
+/// meets a mesh where two of its triangles share an edge crosses it once.
 MediumStack enter(const MediumStack& m, const Material& mat, const Side& side) {
+  if (m.contains(side.object)) return m;
   return m.entered(side.object, mat.ior, side.material, mat.priority);
 }
 
@@ -70,12 +73,14 @@ Crossing InterfaceResolver::resolve(const Ray& ray, const Hit& hit, const Surfac
     const float from = std::min(next_float_down(hit.t), std::max(ray.tmin, hit.t - window));
     const Ray q{ray.org, ray.dir, from, hit.t + window};
     h2 = Hit{q.tmax};
-    h2.skip = hit.prim;
+    h2.skip_object = s.object;
     if (q.tmax > hit.t && intersector_.intersect(q, h2)) {
       s2 = intersector_.geometry().surface(q, h2);
-      if (!materials_[s2.material].is_medium()) {
-        // An opaque or thin surface at the same place is what the ray meets,
-        // whichever of the two the structure returned.
+      const Material& m2 = materials_[s2.material];
+      if (!m2.is_transmissive() && !m2.has_cutout()) {
+        // An opaque surface at the same place is what the ray meets, whichever
+        // of the two the structure returned. (A cut-out or thin-walled one is
+        // left to the walk, as a layer the ray may pass.)
         c.hit = h2;
         c.surface = s2;
         c.surface.p_error = merged_error(s, s2);
@@ -85,7 +90,7 @@ Crossing InterfaceResolver::resolve(const Ray& ray, const Hit& hit, const Surfac
         c.coincident = true;
         return c;
       }
-      if (s2.object != s.object) {
+      if (m2.is_medium() && s2.object != s.object) {
         has_second = true;
         second = {s2.object, s2.material, glm::dot(ray.dir, s2.n_outward) < 0.f};
       }

@@ -44,6 +44,19 @@ Color light_arriving(const Light& light, Vec3 p, Vec3& to_light, float& dist) {
   return L;
 }
 
+/// The share of light left after `length` in a medium absorbing `sigma` per
+/// unit, channel by channel: a channel that does not absorb keeps everything
+/// even over an infinite length, and a segment of no length keeps everything
+/// even where sigma is infinite (a glTF attenuation distance of 1e-38), so
+/// inf x 0 never makes a NaN.
+Color beer_lambert(Color sigma, float length) {
+  Color kept(1.f);
+  if (!(length > 0.f)) return kept;
+  for (int c = 0; c < 3; ++c)
+    if (sigma[c] > 0.f) kept[c] = std::exp(-sigma[c] * length);
+  return kept;
+}
+
 }  // namespace
 
 template <bool kCount>
@@ -220,7 +233,7 @@ Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, 
     const Color sigma = scene_.materials[media.current_material()].absorption;
     if (max_component(sigma) > 0.f) {
       if (!found) return Color(0.f);  // an open mesh: the ray never leaves the medium
-      absorbed = glm::exp(-sigma * (hit.t * glm::length(ray.dir)));
+      absorbed = beer_lambert(sigma, hit.t * glm::length(ray.dir));
     }
   }
   if (!found) return miss(ray);
@@ -241,7 +254,7 @@ Color WhittedIntegrator<kCount>::shade_layers(const Ray& ray, Hit hit, bool foun
   // A bounded number of layers: beyond them the surface counts as opaque.
   for (int layer = 0; found; ++layer) {
     const Color absorbed =
-        absorbing ? glm::exp(-sigma * (hit.t * glm::length(ray.dir))) : Color(1.f);
+        absorbing ? beer_lambert(sigma, hit.t * glm::length(ray.dir)) : Color(1.f);
     const SurfaceInfo s = intersector_.geometry().surface(ray, hit);
     const Material& m = scene_.materials[s.material];
     float a = 1.f;
@@ -271,75 +284,70 @@ template <bool kCount>
 Color WhittedIntegrator<kCount>::walk(const Ray& ray, Hit hit, bool found, int depth, Color weight,
                                       float travelled, MediumStack media, bool cull_back,
                                       TraceContext& ctx) const {
+  // A false hit never changes the medium the ray travels in, so one medium
+  // holds for the whole walk: absorbed from the origin inside it, fogged in air.
+  const Color sigma =
+      media.size() > 0 ? scene_.materials[media.current_material()].absorption : Color(0.f);
+  const bool absorbing = max_component(sigma) > 0.f;
+  const bool fogged = plan_.has_fog && media.current_object() == kAir;
   const RenderSettings::Fog& fog = scene_.settings.fog;
   const float len = glm::length(ray.dir);
-  const Vec3 unit = ray.dir / len;
-  Color out(0.f), through(1.f);  // what the passed segments let on
+  Color out(0.f), through(1.f);  // what the passed layers and the fog let on
+  float fog_kept = 1.f;          // the fog's share kept from the origin to the last layer
   Ray r = ray;
-  float t_from = 0.f;    // where the segment being passed starts, along `ray`
-  float fog_kept = 1.f;  // the fog's share kept from the origin to t_from
   bool counted = false;
-  // A bounded number of passes: beyond them the surface counts as opaque.
   for (int layer = 0;; ++layer) {
-    // The segment up to this hit: absorbed inside a medium, fogged in air.
-    const float z = found ? (hit.t - t_from) * len : kInfinity;
-    if (media.size() > 0) {
-      const Color sigma = scene_.materials[media.current_material()].absorption;
-      if (max_component(sigma) > 0.f) {
-        if (!found) return out;  // an open mesh: the ray never leaves the medium
-        through *= glm::exp(-sigma * z);
-      }
-    } else if (plan_.has_fog) {
+    if (fogged) {
       // Measured from the origin, so that a segment cut by passed layers keeps
       // the same share as one that is not (linear fog is not multiplicative).
-      const float kept = fog_keep(fog, fog_base_, ray.org, unit, found ? hit.t * len : kInfinity);
+      const float kept =
+          fog_keep(fog, fog_base_, ray.org, ray.dir / len, found ? hit.t * len : kInfinity);
       const float f = fog_kept > 0.f ? std::min(kept / fog_kept, 1.f) : 0.f;
       out += through * (1.f - f) * fog.color;
       through *= f;
       fog_kept = kept;
     }
-    if (!found) return out + through * miss(ray);
-    if (layer >= 64) return out;
+    if (!found) return absorbing ? out : out + through * miss(ray);  // open mesh: never leaves
+    const Color absorbed = absorbing ? beer_lambert(sigma, hit.t * len) : Color(1.f);
     const Material& m = scene_.materials[intersector_.geometry().material_of(hit.prim)];
-    const bool medium = plan_.interfaces && m.is_medium();
-    if (!medium && !m.has_cutout() && (!cull_back || m.double_sided)) {
-      // The common case: an opaque surface, shaded whole (its surface computed once, in shade).
+    // Beyond 64 layers a surface counts as opaque, as in shade_layers.
+    const bool medium = plan_.interfaces && m.is_medium() && layer < 64;
+    const bool cutout = m.has_cutout() && layer < 64;
+    if (!medium && !cutout && (!cull_back || m.double_sided)) {
+      // The common case: a surface shaded whole (its surface computed once, in shade).
       if (depth == 1 && !counted) ++ctx.counters.camera_hits;
-      return out + through * shade(ray, hit, depth, weight * through, travelled, media, ctx);
+      const Color w = through * absorbed;
+      return out + w * shade(ray, hit, depth, weight * w, travelled, media, ctx);
     }
     const SurfaceInfo s = intersector_.geometry().surface(r, hit);
     float a = 1.f;
     if (cull_back && !m.double_sided && glm::dot(ray.dir, s.n_outward) > 0.f) {
       a = 0.f;
-    } else if (m.has_cutout()) {
+    } else if (cutout) {
       a = coverage_at(m, ray, hit, s, travelled);
       if (m.alpha_mode == AlphaMode::kMask) a = a >= m.alpha_cutoff ? 1.f : 0.f;
     }
+    float t_next = hit.t;  // where the walk goes on from, past what it passed here
     if (a > 0.f && medium) {
       const Crossing c = resolver_.resolve(r, hit, s, media, &ctx.counters.interface_queries);
-      if (!c.real) {
-        // No interface: on through the lower-priority medium, as if missed.
-        ++ctx.counters.false_hits;
-        media = c.after;
-        t_from = c.t_far;
-        r.tmin = c.t_far;
-        hit = Hit{ray.tmax};
-        found = intersect(r, hit, ctx);
-        continue;
+      if (c.real) {
+        if (depth == 1 && !counted) ++ctx.counters.camera_hits;
+        const Color w = through * absorbed;
+        return out + w * shade(ray, c.hit, depth, weight * w, travelled, media, ctx, &c);
       }
-      if (depth == 1 && !counted) ++ctx.counters.camera_hits;
-      return out + through * shade(ray, c.hit, depth, weight * through, travelled, media, ctx, &c);
-    }
-    if (a > 0.f) {
+      // No interface: on through the lower-priority medium, as if missed.
+      ++ctx.counters.false_hits;
+      media = c.after;
+      t_next = c.t_far;
+    } else if (a > 0.f) {
       if (depth == 1 && !counted) ++ctx.counters.camera_hits;
       counted = true;
-      const Color w = through * a;
+      const Color w = through * a * absorbed;
       out += w * shade(ray, hit, depth, weight * w, travelled, media, ctx);
       if (a >= 1.f) return out;
       through *= 1.f - a;
     }
-    t_from = hit.t;  // on past this surface, along the same ray
-    r.tmin = hit.t;
+    r.tmin = t_next;  // on past this surface, along the same ray
     hit = Hit{ray.tmax};
     found = intersect(r, hit, ctx);
   }
@@ -383,16 +391,19 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
   // that is no interface (a lower-priority medium inside a higher one) passes.
   Color T(1.f);
   MediumStack inside = media;
-  float segment_from = 0.f;  // along r: where the current medium's segment starts
+  // Beer-Lambert over a segment that ends at `t` along r: from r's origin, as a
+  // false hit changes neither the ray nor the medium it travels in.
+  auto absorb = [&](float t) {
+    if (!transmissive || inside.size() == 0) return;
+    const Color sigma = scene_.materials[inside.current_material()].absorption;
+    if (max_component(sigma) > 0.f) T *= beer_lambert(sigma, t);
+  };
   for (int crossings = 0; crossings < 64; ++crossings) {
     Hit hit{r.tmax};
-    const bool found = intersect(r, hit, ctx);
-    if (transmissive && inside.size() > 0) {
-      const Color sigma = scene_.materials[inside.current_material()].absorption;
-      if (max_component(sigma) > 0.f)
-        T *= glm::exp(-sigma * ((found ? hit.t : r.tmax) - segment_from));
+    if (!intersect(r, hit, ctx)) {
+      absorb(r.tmax);
+      return T;
     }
-    if (!found) return T;
     SurfaceInfo s = g.surface(r, hit);
     const Material& m = scene_.materials[s.material];
     bool passes = false;
@@ -411,22 +422,26 @@ Color WhittedIntegrator<kCount>::transmittance(Vec3 origin, Vec3 dir, float dist
         const Crossing c = resolver_.resolve(r, hit, s, inside, &ctx.counters.interface_queries);
         const Material& at = scene_.materials[c.surface.material];
         if (!at.is_transmissive()) return Color(0.f);  // an opaque surface at the same place
-        inside = c.after;
         if (!c.real) {
-          segment_from = r.tmin = c.t_far;
+          inside = c.after;
+          r.tmin = c.t_far;
           continue;
         }
+        absorb(c.hit.t);
+        inside = c.after;
         T *= at.transmissive;
         s = c.surface;
       } else {
+        absorb(hit.t);
         T *= m.transmissive;
       }
+    } else {
+      absorb(hit.t);
     }
     if (max_component(T) <= 0.f) return Color(0.f);
     Vec3 o = spawn_origin(s, s.n_outward, dir);
     float travelled = glm::length(o - r.org);
     r = Ray{o, dir, spawn_tmin(), r.tmax - travelled};
-    segment_from = 0.f;
     if (!(r.tmax > 0.f)) return T;
   }
   return Color(0.f);

@@ -63,6 +63,8 @@ bool Geometry::intersect(uint32_t prim, const PreparedRay& pr, Hit& hit) const {
       return false;
   }
   if (!hit.is_closer(t, prim)) return false;
+  if (hit.skip_object != kNoPrimitive && object_of(prim) == hit.skip_object) [[unlikely]]
+    return false;
   hit.record(t, prim, 0.f, 0.f);
   return true;
 }
@@ -72,6 +74,8 @@ bool Geometry::intersect_triangle_textbook(uint32_t prim, Vec3 p0, Vec3 p1, Vec3
   TriangleHit th;
   if (!intersect_triangle_mt(ray, p0, p1, p2, ray.tmin, next_float_up(hit.t), th)) return false;
   if (!hit.is_closer(th.t, prim)) return false;
+  if (hit.skip_object != kNoPrimitive && tri_object[prim] == hit.skip_object) [[unlikely]]
+    return false;
   hit.record(th.t, prim, th.b1, th.b2);
   return true;
 }
@@ -81,7 +85,7 @@ bool Geometry::intersect_unbounded(const Ray& ray, Hit& hit) const {
   float t;
   for (uint32_t i = 0; i < plane_point.size(); ++i) {
     if (intersect_plane(ray, plane_point[i], plane_normal[i], ray.tmin, next_float_up(hit.t), t) &&
-        hit.is_closer(t, plane_begin() + i)) {
+        hit.is_closer(t, plane_begin() + i) && plane_object[i] != hit.skip_object) {
       hit.record(t, plane_begin() + i, 0.f, 0.f);
       found = true;
     }
@@ -89,7 +93,7 @@ bool Geometry::intersect_unbounded(const Ray& ray, Hit& hit) const {
   for (uint32_t i = 0; i < open_quadrics.size(); ++i) {
     if (intersect_quadric(ray, open_quadrics[i], ray.tmin, next_float_up(hit.t), t,
                           numerics == Numerics::kTextbook) &&
-        hit.is_closer(t, open_quadric_begin() + i)) {
+        hit.is_closer(t, open_quadric_begin() + i) && open_quadric_object[i] != hit.skip_object) {
       hit.record(t, open_quadric_begin() + i, 0.f, 0.f);
       found = true;
     }

@@ -108,6 +108,8 @@ class Geometry {
     // The tie rule needs hits at t == hit.t too, so test against the next float up.
     if (!intersect_triangle(ray, p0, p1, p2, next_float_up(hit.t), th)) return false;
     if (!(th.t > ray.ray.tmin) || !hit.is_closer(th.t, prim)) return false;
+    if (hit.skip_object != kNoPrimitive && tri_object[prim] == hit.skip_object) [[unlikely]]
+      return false;
     hit.record(th.t, prim, th.b1, th.b2);
     return true;
   }

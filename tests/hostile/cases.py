@@ -514,6 +514,83 @@ OLD_JSON = '{"old": true}\n'
 TWO_PNGS = {"a.png": png_solid(8, 8, (0, 0, 0)), "b.png": png_solid(8, 8, (255,) * 3)}
 HUGE = (100000, 100000)
 HUGE_EXR = exr(4, 4, declared=HUGE)
+
+# --- media that nest and touch, and fog (issue 21) ---------------------------------
+
+GLASS = {"diffuse": [0, 0, 0], "transmissive": 1, "ior": 1.5, "fresnel": True}
+
+
+def media_spheres(count: int, coincident: bool) -> str:
+    """`count` glass spheres, nested (radii shrinking) or all at the same place,
+    with priorities that alternate, so every ray meets a deep medium stack."""
+    materials = {f"g{i}": dict(GLASS, ior=1.1 + 0.01 * i, priority=(i * 7) % 5) for i in range(count)}
+    objects = [
+        {"type": "sphere", "center": [0, 0, 0], "radius": 1.0 if coincident else 1.0 - i / (count + 1),
+         "material": f"g{i}"}
+        for i in range(count)
+    ]
+    return scene(objects=objects, materials=materials, render={"max_depth": 64})
+
+
+def no_nonfinite(_root: Path, run: Run) -> str:
+    return "a NaN or infinite pixel" if "nan or infinite" in run.stderr.lower() else ""
+
+
+MEDIA_CASES = [
+    Case(
+        "media-nested-deep",
+        "64 nested glass spheres of mixed priorities, depth 64: the medium stack overflows, the ray budget bounds the tree",
+        {"s.json": media_spheres(64, coincident=False)},
+        RENDER,
+        0,
+        exists={"out.png": "png"},
+        check=no_nonfinite,
+    ),
+    Case(
+        "media-coincident-many",
+        "64 glass spheres at the same place: one interface at a time, every walk bounded",
+        {"s.json": media_spheres(64, coincident=True)},
+        RENDER,
+        0,
+        exists={"out.png": "png"},
+        check=no_nonfinite,
+    ),
+    Case(
+        "fog-extreme",
+        "height fog of density 3e38 with falloff 1e-30, through absorbing glass of sigma 3e38: no NaN",
+        {"s.json": scene(
+            materials={"g": dict(GLASS, absorption=3e38)},
+            objects=[dict(SPHERE, material="g")],
+            render={"fog": {"mode": "height", "density": 3e38, "base": 0, "falloff": 1e-30}},
+        )},
+        RENDER,
+        0,
+        exists={"out.png": "png"},
+        check=no_nonfinite,
+    ),
+    Case(
+        "attenuation-overflow",
+        "attenuation_distance 1e-45: the absorption per unit length overflows a float",
+        {"s.json": scene(
+            materials={"g": dict(GLASS, attenuation_color=[0.5, 0.5, 0.5], attenuation_distance=1e-45)},
+            objects=[dict(SPHERE, material="g")],
+        )},
+        RENDER,
+        2,
+        ["/materials/g/attenuation_distance", "overflows"],
+        absent=["out.png"],
+    ),
+    Case(
+        "priority-out-of-range",
+        "a priority beyond an int32",
+        {"s.json": scene(materials={"g": dict(GLASS, priority=1e12)}, objects=[dict(SPHERE, material="g")])},
+        RENDER,
+        2,
+        ["/materials/g/priority"],
+        absent=["out.png"],
+    ),
+]
+
 REGRESS = ["regress", "suite", "--output-dir", "out"]
 
 # --- the cases --------------------------------------------------------------------
@@ -1180,3 +1257,5 @@ CASES = [
         4,
     ),
 ]
+
+CASES += MEDIA_CASES

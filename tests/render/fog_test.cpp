@@ -66,6 +66,12 @@ TEST(Fog, RaysThatLeaveTheSceneSeeTheFogColour) {
   fog.end = 1e6f;
   EXPECT_EQ(fog_keep(fog, 0.f, Vec3(0.f), Vec3(0, 0, -1), kInfinity), 0.f);
   EXPECT_EQ(fog_keep(fog, 0.f, Vec3(0.f), Vec3(0, 0, -1), 0.5f), 1.f) << "before start";
+  // No density, no fog, even to infinity (0 x inf is not NaN here).
+  fog.mode = Mode::kExp;
+  fog.density = 0.f;
+  EXPECT_EQ(fog_keep(fog, 0.f, Vec3(0.f), Vec3(0, 0, -1), kInfinity), 1.f);
+  fog.mode = Mode::kExp2;
+  EXPECT_EQ(fog_keep(fog, 0.f, Vec3(0.f), Vec3(0, 0, -1), kInfinity), 1.f);
 }
 
 /// The height fog's optical depth by Simpson's rule on a long finite segment.
@@ -99,6 +105,9 @@ TEST(Fog, HeightFogDepthIsTheIntegralOfItsDensity) {
               0.3 * 0.8 * std::exp(-1.0 / 0.8) / 0.5, 1e-12);
   EXPECT_EQ(height_fog_depth(0.3, 0.0, 0.8, 1.0, -0.5, INFINITY), INFINITY)
       << "down into the constant layer forever";
+  // Down through a thousand falloffs to the base, then 2 units below it: d (falloff + 2),
+  // with no 0 x inf on the way (the density grows by e^1000 along the segment).
+  EXPECT_NEAR(height_fog_depth(0.3, 0.0, 0.01, 10.0, -1.0, 12.0), 0.3 * (0.01 + 2.0), 1e-12);
 }
 
 TEST(Fog, PlanLeavesTheFogCodeOutOfScenesWithoutFog) {

@@ -246,6 +246,9 @@ class JsonSceneLoader {
       const double d = r_.positive(*distance, mp + "/attenuation_distance");
       if (!(d <= 3.4e38)) r_.fail(mp + "/attenuation_distance", "expected a finite distance");
       mat.absorption = -glm::log(c) / static_cast<float>(d);
+      if (!std::isfinite(max_component(mat.absorption)))
+        r_.fail(mp + "/attenuation_distance",
+                "too short for its colour: the absorption per unit length overflows a float");
     }
   }
 
