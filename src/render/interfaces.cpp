@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace whitted {
 
@@ -148,6 +149,36 @@ Crossing InterfaceResolver::resolve(const Ray& ray, const Hit& hit, const Surfac
   c.n2 = after.current_ior();
   c.real = before.current_object() != after.current_object();
   return c;
+}
+
+MediumStack media_at(const SceneIntersector& intersector, std::span<const Material> materials,
+                     Vec3 point) {
+  // A fixed direction that no axis-aligned scene grazes.
+  const Vec3 probe = glm::normalize(Vec3(0.2357f, 0.9121f, 0.3347f));
+  struct First {
+    uint32_t object, material;
+    bool leaving;
+  };
+  std::vector<First> seen;
+  Ray r{point, probe, 0.f, kInfinity};
+  for (int k = 0; k < 256; ++k) {
+    Hit hit{r.tmax};
+    if (!intersector.intersect(r, hit)) break;
+    const SurfaceInfo s = intersector.geometry().surface(r, hit);
+    r.tmin = hit.t;
+    if (!materials[s.material].is_medium()) continue;
+    bool known = false;
+    for (const First& f : seen) known = known || f.object == s.object;
+    if (!known) seen.push_back({s.object, s.material, glm::dot(probe, s.n_outward) > 0.f});
+  }
+  MediumStack media;
+  for (size_t i = seen.size(); i-- > 0;) {
+    const First& f = seen[i];
+    if (!f.leaving) continue;
+    const Material& m = materials[f.material];
+    media = media.entered(f.object, m.ior, f.material, m.priority);
+  }
+  return media;
 }
 
 }  // namespace whitted

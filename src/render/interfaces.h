@@ -60,4 +60,11 @@ class InterfaceResolver {
   bool queries_;
 };
 
+/// The media `point` is inside (a camera's eye), found by a probe ray from it
+/// to the end of the scene: each medium object whose first surface along the
+/// probe is one the ray leaves holds the point. Pushed outermost first, so
+/// nested media of equal priority stack as a ray from outside would stack them.
+MediumStack media_at(const SceneIntersector& intersector, std::span<const Material> materials,
+                     Vec3 point);
+
 }  // namespace whitted

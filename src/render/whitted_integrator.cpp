@@ -76,6 +76,8 @@ WhittedIntegrator<kCount>::WhittedIntegrator(const Scene& scene,
     cone_angle_ = pixel_spread;
   else
     cone_width_ = pixel_spread;
+  if (scene.camera.type == CameraType::kPerspective && plan.has_transmissive)
+    camera_media_ = media_at(intersector, scene.materials, scene.camera.eye);
   const bool vertex_colors = !intersector.geometry().vertex_colors.empty();
   for (const Material& m : scene.materials) {
     any_cutout_ = any_cutout_ || m.has_cutout();
@@ -206,8 +208,8 @@ Color WhittedIntegrator<kCount>::shade_camera(const Ray& ray, const Hit& hit, bo
   ctx.rays_left = scene_.settings.max_rays_per_sample;
   ctx.over_budget = false;
   Color c(0.f);
-  if (plan_.segment_walk) {
-    c = walk(ray, hit, found, 1, Color(1.f), 0.f, {}, true, ctx);
+  if (plan_.segment_walk || camera_media_.size() > 0) {
+    c = walk(ray, hit, found, 1, Color(1.f), 0.f, camera_media_, true, ctx);
   } else if (any_see_through_) {
     c = shade_layers(ray, hit, found, 1, Color(1.f), 0.f, {}, true, ctx);
   } else {

@@ -136,6 +136,9 @@ class WhittedIntegrator {
   float cone_width_ = 0.f;  ///< orthographic: constant footprint
   Numerics numerics_;       ///< the geometry's, read once
   InterfaceResolver resolver_;
+  /// The media a perspective camera's eye is inside (interfaces.h media_at);
+  /// empty for a camera in air, and for orthographic cameras.
+  MediumStack camera_media_;
   float fog_base_ = 0.f;  ///< the height fog's base, in the scene's float coordinates
   float spawn_tmin_;
   /// Per material: its coefficients, and whether textures or vertex colours

@@ -328,6 +328,33 @@ TEST(Interfaces, BeerLambertMatchesTheAnalyticValueNestedMediaIncluded) {
   }
 }
 
+TEST(Interfaces, ACameraInsideNestedMediaStartsInThem) {
+  // The eye sits inside an inner slab (sigma 2, z in [-0.5, 0.5]) inside an
+  // outer one (sigma 0.5, z in [-1.5, 1.5]), both of index 1: the centre ray
+  // along -z crosses 0.5 of the inner and 1 of the outer before the white
+  // background. Both orders of the objects in the file.
+  auto box = [](const char* material, double z0, double z1) {
+    char buf[512];
+    std::snprintf(
+        buf, sizeof buf,
+        R"({"type": "mesh", "material": "%s", "positions": [-3,-3,%g, 3,-3,%g, -3,3,%g, 3,3,%g, -3,-3,%g, 3,-3,%g, -3,3,%g, 3,3,%g],
+          "indices": [0,2,1, 1,2,3, 4,5,6, 5,7,6, 0,1,5, 0,5,4, 2,6,7, 2,7,3, 0,4,6, 0,6,2, 1,3,7, 1,7,5]})",
+        material, z0, z0, z0, z0, z1, z1, z1, z1);
+    return std::string(buf);
+  };
+  for (bool outer_first : {true, false}) {
+    const std::string outer = box("outer", -1.5, 1.5), inner = box("inner", -0.5, 0.5);
+    const Film f = render_scene(load(
+        R"({"camera": {"type": "perspective", "eye": [0, 0, 0], "look_at": [0, 0, -1], "fov_y_deg": 10},
+      "image": {"width": 3, "height": 3}, "render": {"background": [1, 1, 1], "max_depth": 10},
+      "materials": {"outer": {"diffuse": [0,0,0], "transmissive": 1, "ior": 1, "absorption": 0.5},
+                    "inner": {"diffuse": [0,0,0], "transmissive": 1, "ior": 1, "absorption": 2}},
+      "objects": [)" +
+        (outer_first ? outer + "," + inner : inner + "," + outer) + "]}"));
+    EXPECT_NEAR(f.at(1, 1).g, std::exp(-(2 * 0.5 + 0.5 * 1)), 2e-6) << outer_first;
+  }
+}
+
 TEST(Interfaces, ShadowRaysThroughNestedMediaFollowThePriorityRule) {
   // A floor lit from straight above through a water slab (y 1..3) that holds
   // the lower half of a higher-priority ice slab (y 2..4).
