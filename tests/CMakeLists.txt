@@ -81,10 +81,12 @@ endforeach()
 
 # The red-team suite (tests/hostile): every hostile case under a 1 GiB
 # address-space cap and a 10 s timeout; a sanitizer build reserves terabytes of
-# shadow memory and runs slower, so there the cap is off and the time longer.
+# shadow memory and runs slower, so there the cap is off and the time longer
+# (the 200,000-corner PLY face takes 47 s alone under ASan, more beside other
+# tests: 120 s still catches a hang).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 if(WHITTED_SANITIZE)
-  set(hostile_options --no-memory-cap --timeout 60)
+  set(hostile_options --no-memory-cap --timeout 120)
 else()
   set(hostile_options)
 endif()
