@@ -101,9 +101,14 @@ Scene furnace_scene(const FurnaceCase& fc, const Placement& p, Numerics numerics
   scene.geometry.numerics = numerics;
   scene.settings.max_depth = depth;
   scene.settings.min_contribution = cutoff;
-  // The furnace measures the whole ray tree (the drop is measured against
-  // depth and cutoff alone), so no ray budget.
-  scene.settings.max_rays_per_sample = INT64_MAX;
+  // The furnace measures the whole ray tree on the robust path (the drop is
+  // measured against depth and cutoff alone), so no ray budget there. The
+  // baselines keep the product's default budget: their acne re-hits are false
+  // hits since media have priorities (a ray re-entering the object it is in
+  // changes no medium), which cost no depth, so their trees no longer die at
+  // depth 64 and would run for minutes; they fail either way.
+  scene.settings.max_rays_per_sample =
+      numerics == Numerics::kRobust ? INT64_MAX : RenderSettings{}.max_rays_per_sample;
   scene.settings.background = Color(1.f, 0.f, 0.f);
   scene.settings.ambient = Color(0.f, 1.f, 0.f);
   scene.image = size;
