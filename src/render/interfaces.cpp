@@ -44,6 +44,103 @@ Vec3 merged_error(const SurfaceInfo& a, const SurfaceInfo& b) {
 
 }  // namespace
 
+InterfaceResolver::InterfaceResolver(const SceneIntersector& intersector,
+                                     std::span<const Material> materials, bool coincident_queries)
+    : intersector_(intersector), materials_(materials), queries_(coincident_queries) {
+  if (!queries_) return;
+  const Geometry& g = intersector.geometry();
+  // Every medium object: its box, and for a sphere (its own object) its centre
+  // and radius; unbounded media may meet anything.
+  struct Medium {
+    Aabb box;
+    bool unbounded = false;
+    int spheres = 0, others = 0;
+    Vec3 centre{0.f};
+    float radius = 0.f;
+  };
+  std::vector<Medium> objects;
+  for (uint32_t p = 0; p < g.primitive_count(); ++p) {
+    if (!materials[g.material_of(p)].is_medium()) continue;
+    const uint32_t o = g.object_of(p);
+    if (o >= objects.size()) objects.resize(o + 1);
+    Medium& m = objects[o];
+    switch (g.kind(p)) {
+      case PrimKind::kTriangle: {
+        const glm::uvec3 v = g.tri_indices[p];
+        m.box.extend(g.positions[v.x]);
+        m.box.extend(g.positions[v.y]);
+        m.box.extend(g.positions[v.z]);
+        ++m.others;
+        break;
+      }
+      case PrimKind::kSphere: {
+        const uint32_t i = p - g.sphere_begin();
+        m.centre = g.sphere_centre[i];
+        m.radius = g.sphere_radius[i];
+        m.box.extend(m.centre - Vec3(m.radius));
+        m.box.extend(m.centre + Vec3(m.radius));
+        ++m.spheres;
+        break;
+      }
+      case PrimKind::kQuadric:
+        m.box.extend(g.quadric_box[p - g.quadric_begin()]);
+        ++m.others;
+        break;
+      case PrimKind::kPlane:
+      case PrimKind::kUnboundedQuadric:
+        m.unbounded = true;
+        ++m.others;
+        break;
+    }
+  }
+  std::vector<uint32_t> media;
+  for (uint32_t o = 0; o < objects.size(); ++o)
+    if (objects[o].spheres + objects[o].others > 0) media.push_back(o);
+  may_meet_.assign(objects.size(), 0);
+  overlaps_.assign(objects.size(), 0);
+  for (uint32_t o : media)
+    if (objects[o].unbounded && media.size() > 1) {
+      may_meet_.assign(objects.size(), 1);
+      overlaps_.assign(objects.size(), 1);
+      return;
+    }
+  // Grown by far more than any hit's error bound (1e-5 of the coordinates'
+  // size), then swept along x. Two different spheres never share a surface
+  // (they cross along a circle at most), nor does a sphere with a flat face:
+  // a sphere pair must be the same sphere; anything else, overlapping boxes.
+  auto tolerance = [](const Aabb& b) {
+    return 1e-5f * std::max(max_component(glm::abs(b.lo)), max_component(glm::abs(b.hi))) + 1e-30f;
+  };
+  for (uint32_t o : media) {
+    const float grow = tolerance(objects[o].box);
+    objects[o].box.lo -= Vec3(grow);
+    objects[o].box.hi += Vec3(grow);
+  }
+  std::sort(media.begin(), media.end(),
+            [&](uint32_t a, uint32_t b) { return objects[a].box.lo.x < objects[b].box.lo.x; });
+  for (size_t i = 0; i < media.size(); ++i) {
+    const Medium& a = objects[media[i]];
+    for (size_t j = i + 1; j < media.size() && objects[media[j]].box.lo.x <= a.box.hi.x; ++j) {
+      const Medium& b = objects[media[j]];
+      if (!(a.box.lo.y <= b.box.hi.y && b.box.lo.y <= a.box.hi.y && a.box.lo.z <= b.box.hi.z &&
+            b.box.lo.z <= a.box.hi.z))
+        continue;
+      if (a.others == 0 && b.others == 0) {
+        // Two spheres: their volumes overlap unless they are apart or only
+        // touch; they share a surface only if they are the same sphere.
+        const float tol = std::max(tolerance(a.box), tolerance(b.box));
+        const float d = glm::length(a.centre - b.centre);
+        if (d < a.radius + b.radius - tol) overlaps_[media[i]] = overlaps_[media[j]] = 1;
+        if (d <= tol && std::abs(a.radius - b.radius) <= tol)
+          may_meet_[media[i]] = may_meet_[media[j]] = 1;
+        continue;
+      }
+      overlaps_[media[i]] = overlaps_[media[j]] = 1;
+      may_meet_[media[i]] = may_meet_[media[j]] = 1;
+    }
+  }
+}
+
 float InterfaceResolver::coincidence_window(const Ray& ray, const SurfaceInfo& s, float t) {
   const float len = glm::length(ray.dir);
   const float offset = glm::dot(glm::abs(s.n_outward), s.p_error);
@@ -65,7 +162,7 @@ Crossing InterfaceResolver::resolve(const Ray& ray, const Hit& hit, const Surfac
   Side second{};
   Hit h2{0.f};
   SurfaceInfo s2{};
-  if (queries_) {
+  if (queries_ && may_meet(s.object)) {
     if (queries) ++*queries;
     // Over the window on both sides of the hit, but not behind the ray's own
     // start (the surface it left): a structure that computes t in its own

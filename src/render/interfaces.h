@@ -14,6 +14,7 @@
 #include "scene/material.h"
 
 #include <span>
+#include <vector>
 
 namespace whitted {
 
@@ -37,9 +38,10 @@ class InterfaceResolver {
  public:
   /// `coincident_queries`: look for a second surface at each medium hit
   /// (RenderPlan::interfaces: needed only where two media can meet).
+  /// Queries run only at medium objects whose bounds touch another medium's:
+  /// elsewhere no second medium surface can be at the same place.
   InterfaceResolver(const SceneIntersector& intersector, std::span<const Material> materials,
-                    bool coincident_queries)
-      : intersector_(intersector), materials_(materials), queries_(coincident_queries) {}
+                    bool coincident_queries);
 
   bool is_medium(uint32_t material) const { return materials_[material].is_medium(); }
 
@@ -54,10 +56,31 @@ class InterfaceResolver {
   /// moves a spawned ray past anything closer), measured along the ray.
   static float coincidence_window(const Ray& ray, const SurfaceInfo& s, float t);
 
+  /// Whether a medium object's volume may overlap another medium's, so that a
+  /// hit on it may be a false hit or a shared face (without coincident
+  /// queries, every medium object). A medium that overlaps none is an
+  /// interface at every hit, whatever the stack holds: the integrator may
+  /// take its plain path.
+  bool overlaps(uint32_t object) const {
+    return !queries_ || object >= overlaps_.size() || overlaps_[object] != 0;
+  }
+  /// Some medium may overlap another (with coincident queries on).
+  bool any_overlap() const {
+    for (uint8_t o : overlaps_)
+      if (o) return true;
+    return false;
+  }
+
  private:
+  bool may_meet(uint32_t object) const {
+    return object < may_meet_.size() ? may_meet_[object] != 0 : true;
+  }
+
   const SceneIntersector& intersector_;
   std::span<const Material> materials_;
   bool queries_;
+  std::vector<uint8_t> may_meet_;  ///< per object: may share a surface with another medium
+  std::vector<uint8_t> overlaps_;  ///< per object: may overlap another medium's volume
 };
 
 /// The media `point` is inside (a camera's eye), found by a probe ray from it

@@ -76,6 +76,8 @@ WhittedIntegrator<kCount>::WhittedIntegrator(const Scene& scene,
     cone_angle_ = pixel_spread;
   else
     cone_width_ = pixel_spread;
+  walk_ =
+      plan.has_fog || !plan.switches.on(Skip::kFog) || (plan.interfaces && resolver_.any_overlap());
   if (scene.camera.type == CameraType::kPerspective && plan.has_transmissive)
     camera_media_ = media_at(intersector, scene.materials, scene.camera.eye);
   const bool vertex_colors = !intersector.geometry().vertex_colors.empty();
@@ -208,7 +210,7 @@ Color WhittedIntegrator<kCount>::shade_camera(const Ray& ray, const Hit& hit, bo
   ctx.rays_left = scene_.settings.max_rays_per_sample;
   ctx.over_budget = false;
   Color c(0.f);
-  if (plan_.segment_walk || camera_media_.size() > 0) {
+  if (walk_ || camera_media_.size() > 0) {
     c = walk(ray, hit, found, 1, Color(1.f), 0.f, camera_media_, true, ctx);
   } else if (any_see_through_) {
     c = shade_layers(ray, hit, found, 1, Color(1.f), 0.f, {}, true, ctx);
@@ -226,7 +228,7 @@ Color WhittedIntegrator<kCount>::trace(const Ray& ray, int depth, Color weight, 
                                        const MediumStack& media, TraceContext& ctx) const {
   Hit hit{ray.tmax};
   const bool found = intersect(ray, hit, ctx);
-  if (plan_.segment_walk) return walk(ray, hit, found, depth, weight, travelled, media, false, ctx);
+  if (walk_) return walk(ray, hit, found, depth, weight, travelled, media, false, ctx);
   if (any_see_through_)
     return shade_layers(ray, hit, found, depth, weight, travelled, media, false, ctx);
   // Inside an absorbing medium the segment to the next surface is attenuated (Beer-Lambert).
@@ -313,7 +315,8 @@ Color WhittedIntegrator<kCount>::walk(const Ray& ray, Hit hit, bool found, int d
     const Color absorbed = absorbing ? beer_lambert(sigma, hit.t * len) : Color(1.f);
     const Material& m = scene_.materials[intersector_.geometry().material_of(hit.prim)];
     // Beyond 64 layers a surface counts as opaque, as in shade_layers.
-    const bool medium = plan_.interfaces && m.is_medium() && layer < 64;
+    const bool medium = plan_.interfaces && m.is_medium() && layer < 64 &&
+                        resolver_.overlaps(intersector_.geometry().object_of(hit.prim));
     const bool cutout = m.has_cutout() && layer < 64;
     if (!medium && !cutout && (!cull_back || m.double_sided)) {
       // The common case: a surface shaded whole (its surface computed once, in shade).

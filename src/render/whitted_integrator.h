@@ -140,6 +140,10 @@ class WhittedIntegrator {
   /// empty for a camera in air, and for orthographic cameras.
   MediumStack camera_media_;
   float fog_base_ = 0.f;  ///< the height fog's base, in the scene's float coordinates
+  /// Rays walk their segments (walk()): fog, a forced walk (--plan-off fog), or
+  /// media whose volumes overlap (with none overlapping, every medium surface is
+  /// an interface and the plain path gives the same answer, faster).
+  bool walk_ = false;
   float spawn_tmin_;
   /// Per material: its coefficients, and whether textures or vertex colours
   /// vary them per hit (then coefficients_at computes them at each hit).
