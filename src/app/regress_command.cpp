@@ -10,6 +10,7 @@
 #include "lab/regress_report.h"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -125,19 +126,30 @@ void run_jobs(std::vector<Job>& jobs, int parallel, double timeout_s) {
       posix_spawn_file_actions_addopen(&actions, 1, j.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
                                        0644);
       posix_spawn_file_actions_adddup2(&actions, 1, 2);
+      // SIGINT and SIGTERM wait while the child starts and its group is
+      // registered: one arriving in between would otherwise find the group
+      // unregistered, and the render would outlive regress. The child starts
+      // with the mask regress had.
+      sigset_t interrupts, before;
+      sigemptyset(&interrupts);
+      sigaddset(&interrupts, SIGINT);
+      sigaddset(&interrupts, SIGTERM);
+      pthread_sigmask(SIG_BLOCK, &interrupts, &before);
       posix_spawnattr_t attr;
       posix_spawnattr_init(&attr);
-      posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+      posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
       posix_spawnattr_setpgroup(&attr, 0);
+      posix_spawnattr_setsigmask(&attr, &before);
       std::vector<char*> argv;
       for (std::string& a : j.argv) argv.push_back(a.data());
       argv.push_back(nullptr);
       const int rc = posix_spawnp(&j.pid, argv[0], &actions, &attr, argv.data(), environ);
       posix_spawn_file_actions_destroy(&actions);
       posix_spawnattr_destroy(&attr);
+      if (rc == 0) j.group_slot = register_child_group(j.pid);
+      pthread_sigmask(SIG_SETMASK, &before, nullptr);  // a pending interrupt lands here
       if (rc == 0) {
         j.spawned = true;
-        j.group_slot = register_child_group(j.pid);
         running[j.pid] = next;
         if (timeout_s > 0)
           deadline[j.pid] = clock::now() + std::chrono::duration_cast<clock::duration>(

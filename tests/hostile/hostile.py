@@ -211,7 +211,7 @@ def launch(case: Case, whitted: str, root: Path, memory_cap: bool):
     if sent is not None and end - sent > case.interrupt_latency:
         limit = case.interrupt_latency
         problems.append(f"exited {end - sent:.2f} s after the signal (> {limit} s)")
-    for _ in range(20):  # a child may take a moment to die with its parent
+    for _ in range(60):  # a child may take a moment to die with its parent (ASan: longer)
         if not (left := stragglers(proc.pid, root)):
             break
         time.sleep(0.05)
