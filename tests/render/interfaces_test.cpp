@@ -275,6 +275,18 @@ TEST(Interfaces, RenderIsTheSameForBothObjectOrders) {
   EXPECT_EQ(0, std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)));
 }
 
+/// A JSON mesh object: the box [-w, w]^2 x [z0, z1] in `material`.
+std::string slab_json(const char* material, double w, double z0, double z1) {
+  char buf[640];
+  std::snprintf(
+      buf, sizeof buf,
+      R"({"type": "mesh", "material": "%s", "positions": [%g,%g,%g, %g,%g,%g, %g,%g,%g, %g,%g,%g, %g,%g,%g, %g,%g,%g, %g,%g,%g, %g,%g,%g],
+          "indices": [0,2,1, 1,2,3, 4,5,6, 5,7,6, 0,1,5, 0,5,4, 2,6,7, 2,7,3, 0,4,6, 0,6,2, 1,3,7, 1,7,5]})",
+      material, -w, -w, z0, w, -w, z0, -w, w, z0, w, w, z0, -w, -w, z1, w, -w, z1, -w, w, z1, w, w,
+      z1);
+  return std::string(buf);
+}
+
 TEST(Interfaces, BeerLambertMatchesTheAnalyticValueNestedMediaIncluded) {
   // An orthographic camera looks along -z through slabs of index 1 (no
   // refraction, no Fresnel), kt = 1, at a white background: each pixel is
@@ -286,15 +298,7 @@ TEST(Interfaces, BeerLambertMatchesTheAnalyticValueNestedMediaIncluded) {
       "materials": {)" +
         materials + R"(}, "objects": [)" + objects + "]}");
   };
-  auto box = [](const char* material, double z0, double z1) {
-    char buf[512];
-    std::snprintf(
-        buf, sizeof buf,
-        R"({"type": "mesh", "material": "%s", "positions": [-2,-2,%g, 2,-2,%g, -2,2,%g, 2,2,%g, -2,-2,%g, 2,-2,%g, -2,2,%g, 2,2,%g],
-          "indices": [0,2,1, 1,2,3, 4,5,6, 5,7,6, 0,1,5, 0,5,4, 2,6,7, 2,7,3, 0,4,6, 0,6,2, 1,3,7, 1,7,5]})",
-        material, z0, z0, z0, z0, z1, z1, z1, z1);
-    return std::string(buf);
-  };
+  auto box = [](const char* m, double z0, double z1) { return slab_json(m, 2, z0, z1); };
   {
     const Film f = render_scene(scene(
         R"("tinted": {"diffuse": [0,0,0], "transmissive": 1, "ior": 1, "absorption": [0.5, 1, 2]})",
@@ -333,15 +337,7 @@ TEST(Interfaces, ACameraInsideNestedMediaStartsInThem) {
   // outer one (sigma 0.5, z in [-1.5, 1.5]), both of index 1: the centre ray
   // along -z crosses 0.5 of the inner and 1 of the outer before the white
   // background. Both orders of the objects in the file.
-  auto box = [](const char* material, double z0, double z1) {
-    char buf[512];
-    std::snprintf(
-        buf, sizeof buf,
-        R"({"type": "mesh", "material": "%s", "positions": [-3,-3,%g, 3,-3,%g, -3,3,%g, 3,3,%g, -3,-3,%g, 3,-3,%g, -3,3,%g, 3,3,%g],
-          "indices": [0,2,1, 1,2,3, 4,5,6, 5,7,6, 0,1,5, 0,5,4, 2,6,7, 2,7,3, 0,4,6, 0,6,2, 1,3,7, 1,7,5]})",
-        material, z0, z0, z0, z0, z1, z1, z1, z1);
-    return std::string(buf);
-  };
+  auto box = [](const char* m, double z0, double z1) { return slab_json(m, 3, z0, z1); };
   for (bool outer_first : {true, false}) {
     const std::string outer = box("outer", -1.5, 1.5), inner = box("inner", -0.5, 0.5);
     const Film f = render_scene(load(
